@@ -1,0 +1,72 @@
+//! The one scalar bound of the core.
+//!
+//! Every numeric routine is generic over `T: Real`, which is implemented for `f32` and `f64`
+//! only. The bound is `nalgebra::RealField` (arithmetic, `sqrt`, `powi`, comparisons; implies
+//! `Send + Sync`) plus exact conversions to and from `f64`, the unit of the `Scene`.
+
+use nalgebra::RealField;
+
+/// Scalar type of a simulation: `f32` or `f64`.
+pub trait Real: RealField + Copy + Default + std::fmt::Debug + std::fmt::Display + 'static {
+    /// Short name used in reports (`"f32"` or `"f64"`).
+    const NAME: &'static str;
+
+    /// Converts an `f64` (scene value, literal) to this precision (round to nearest).
+    fn of(x: f64) -> Self;
+
+    /// Widens to `f64` for reports and output.
+    fn to_f64(self) -> f64;
+
+    /// Narrows to `f32` for compact output.
+    fn to_f32(self) -> f32 {
+        self.to_f64() as f32
+    }
+
+    /// True when neither NaN nor infinite.
+    fn finite(self) -> bool {
+        self.to_f64().is_finite()
+    }
+}
+
+impl Real for f32 {
+    const NAME: &'static str = "f32";
+    #[inline(always)]
+    fn of(x: f64) -> Self {
+        x as f32
+    }
+    #[inline(always)]
+    fn to_f64(self) -> f64 {
+        self as f64
+    }
+    #[inline(always)]
+    fn finite(self) -> bool {
+        self.is_finite()
+    }
+}
+
+impl Real for f64 {
+    const NAME: &'static str = "f64";
+    #[inline(always)]
+    fn of(x: f64) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn to_f64(self) -> f64 {
+        self
+    }
+    #[inline(always)]
+    fn finite(self) -> bool {
+        self.is_finite()
+    }
+}
+
+/// A D-dimensional vector of the simulation's scalar.
+pub type Vector<T, const D: usize> = nalgebra::SVector<T, D>;
+
+/// Converts an `f64` slice of length `D` (a scene point) to a `Vector<T, D>`.
+///
+/// Missing components are zero and extra ones are ignored; the scene validator has already
+/// checked the length, so this never fails.
+pub fn vector_from<T: Real, const D: usize>(p: &[f64]) -> Vector<T, D> {
+    Vector::<T, D>::from_fn(|i, _| T::of(p.get(i).copied().unwrap_or(0.0)))
+}
