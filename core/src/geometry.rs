@@ -1,0 +1,274 @@
+//! Particle placement: fluid on the lattice x_i = (i + 1/2) dp, wall particles in the shell of
+//! solid boxes (same lattice) or in layers along polylines. All in f64, before any precision
+//! is chosen.
+
+use crate::real::Vector;
+use crate::scene::{Aabb, RegionShape, Scene, Wall};
+use std::collections::HashSet;
+
+/// A placed fluid particle: position, material, and the height of its region's free surface
+/// (for the hydrostatic initial density).
+#[derive(Clone, Debug)]
+pub struct FluidSeed<const D: usize> {
+    /// Position (m).
+    pub pos: Vector<f64, D>,
+    /// Material index.
+    pub material: usize,
+    /// Height of the free surface above this particle's region (m, last axis).
+    pub surface: f64,
+}
+
+/// Signed distance from `p` to a wall: negative inside the solid.
+pub fn wall_distance<const D: usize>(wall: &Wall, p: &Vector<f64, D>) -> f64 {
+    match wall {
+        Wall::Box(b) => box_distance(b, p),
+        Wall::Polyline(pts) => polyline_distance(pts, p[0], p[1]),
+    }
+}
+
+fn box_distance<const D: usize>(b: &Aabb, p: &Vector<f64, D>) -> f64 {
+    // Standard box signed distance: outside part by the Euclidean norm, inside by the largest
+    // (least negative) face distance.
+    let mut outside = 0.0;
+    let mut inside = f64::NEG_INFINITY;
+    for d in 0..D {
+        let q = (p[d] - b.min[d]).min(b.max[d] - p[d]); // > 0 inside along d
+        if q < 0.0 {
+            outside += q * q;
+        }
+        inside = inside.max(-q);
+    }
+    if outside > 0.0 {
+        outside.sqrt()
+    } else {
+        inside.min(0.0)
+    }
+}
+
+fn polyline_distance(pts: &[[f64; 2]], x: f64, y: f64) -> f64 {
+    let mut best = f64::INFINITY;
+    let mut best_side = 0.0f64;
+    for s in pts.windows(2) {
+        let (ax, ay, bx, by) = (s[0][0], s[0][1], s[1][0], s[1][1]);
+        let (dx, dy) = (bx - ax, by - ay);
+        let len2 = dx * dx + dy * dy;
+        if len2 == 0.0 {
+            continue;
+        }
+        let t = (((x - ax) * dx + (y - ay) * dy) / len2).clamp(0.0, 1.0);
+        let (cx, cy) = (ax + t * dx, ay + t * dy);
+        let dist = ((x - cx).powi(2) + (y - cy).powi(2)).sqrt();
+        // cross > 0: p on the left of the direction of travel (the fluid side).
+        let side = (dx * (y - ay) - dy * (x - ax)) / len2.sqrt();
+        let tie = (dist - best).abs() <= 1e-12 * (1.0 + best);
+        if dist < best && !tie || tie && side.abs() > best_side.abs() {
+            best = dist;
+            best_side = side;
+        }
+    }
+    if best_side < 0.0 { -best } else { best }
+}
+
+/// Lattice coordinate of index `i`.
+fn lattice(i: i64, dp: f64) -> f64 {
+    (i as f64 + 0.5) * dp
+}
+
+/// Calls `f` with every lattice index vector whose point lies in `[min, max]`.
+fn for_lattice_in<const D: usize>(min: &[f64], max: &[f64], dp: f64, mut f: impl FnMut([i64; D])) {
+    let lo: [i64; D] = std::array::from_fn(|d| (min[d] / dp - 0.5).ceil() as i64);
+    let hi: [i64; D] = std::array::from_fn(|d| (max[d] / dp - 0.5).floor() as i64);
+    if (0..D).any(|d| hi[d] < lo[d]) {
+        return;
+    }
+    let mut idx = lo;
+    loop {
+        f(idx);
+        let mut d = 0;
+        loop {
+            idx[d] += 1;
+            if idx[d] <= hi[d] {
+                break;
+            }
+            idx[d] = lo[d];
+            d += 1;
+            if d == D {
+                return;
+            }
+        }
+    }
+}
+
+fn point_of<const D: usize>(idx: [i64; D], dp: f64) -> Vector<f64, D> {
+    Vector::<f64, D>::from_fn(|d, _| lattice(idx[d], dp))
+}
+
+fn inside_domain<const D: usize>(domain: &Aabb, p: &Vector<f64, D>) -> bool {
+    (0..D).all(|d| p[d] >= domain.min[d] && p[d] <= domain.max[d])
+}
+
+/// Places the fluid particles of every region. A lattice point belongs to the first region that
+/// contains it, and is kept only at least dp/2 (less a rounding margin) from every wall.
+pub fn place_fluid<const D: usize>(scene: &Scene) -> Vec<FluidSeed<D>> {
+    let dp = scene.spacing;
+    let keep_out = 0.5 * dp * (1.0 - 1e-6);
+    let mut taken: HashSet<[i64; D]> = HashSet::new();
+    let mut out = Vec::new();
+    for region in &scene.regions {
+        let (min, max, surface) = match &region.shape {
+            RegionShape::Box(b) => (b.min.clone(), b.max.clone(), b.max[D - 1]),
+            RegionShape::BelowLevel(level) => {
+                let mut max = scene.domain.max.clone();
+                max[D - 1] = max[D - 1].min(*level);
+                (scene.domain.min.clone(), max, *level)
+            }
+        };
+        for_lattice_in::<D>(&min, &max, dp, |idx| {
+            let p = point_of(idx, dp);
+            if !inside_domain(&scene.domain, &p)
+                || taken.contains(&idx)
+                || scene.walls.iter().any(|w| wall_distance(w, &p) < keep_out)
+            {
+                return;
+            }
+            taken.insert(idx);
+            out.push(FluidSeed {
+                pos: p,
+                material: region.material,
+                surface,
+            });
+        });
+    }
+    out
+}
+
+/// Places wall particles: lattice points inside solid boxes within `layers` spacings of the
+/// surface (each lattice point once), and layers of points along each polyline segment.
+pub fn place_walls<const D: usize>(scene: &Scene) -> Vec<Vector<f64, D>> {
+    let dp = scene.spacing;
+    let layers = scene.wall_layers();
+    let depth = layers as f64 * dp;
+    let mut taken: HashSet<[i64; D]> = HashSet::new();
+    let mut out = Vec::new();
+    for wall in &scene.walls {
+        match wall {
+            Wall::Box(b) => {
+                // Only the shell near the domain matters: clip the enumeration to the domain
+                // grown by the wall depth.
+                // A periodic axis is clipped to exactly one period.
+                let grow = |d: usize| if scene.periodic[d] { 0.0 } else { depth };
+                let min: Vec<f64> = (0..D)
+                    .map(|d| b.min[d].max(scene.domain.min[d] - grow(d)))
+                    .collect();
+                let max: Vec<f64> = (0..D)
+                    .map(|d| b.max[d].min(scene.domain.max[d] + grow(d)))
+                    .collect();
+                for_lattice_in::<D>(&min, &max, dp, |idx| {
+                    let p = point_of(idx, dp);
+                    let sd = box_distance(b, &p);
+                    let in_period =
+                        (0..D).all(|d| !scene.periodic[d] || p[d] < scene.domain.max[d]);
+                    if sd < 0.0 && sd > -depth && in_period && !taken.contains(&idx) {
+                        taken.insert(idx);
+                        out.push(p);
+                    }
+                });
+            }
+            Wall::Polyline(pts) => {
+                for s in pts.windows(2) {
+                    let (ax, ay) = (s[0][0], s[0][1]);
+                    let (dx, dy) = (s[1][0] - ax, s[1][1] - ay);
+                    let len = (dx * dx + dy * dy).sqrt();
+                    if len == 0.0 {
+                        continue;
+                    }
+                    let n = (len / dp).round().max(1.0) as usize;
+                    // Unit normal into the solid (right of the direction of travel).
+                    let (nx, ny) = (dy / len, -dx / len);
+                    for j in 0..n {
+                        let t = (j as f64 + 0.5) / n as f64;
+                        for k in 0..layers {
+                            let off = (k as f64 + 0.5) * dp;
+                            let mut p = Vector::<f64, D>::zeros();
+                            p[0] = ax + t * dx + off * nx;
+                            p[1] = ay + t * dy + off * ny;
+                            out.push(p);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::*;
+
+    fn tank_scene() -> Scene {
+        let t = 0.1;
+        Scene {
+            name: "t".into(),
+            dimension: 2,
+            spacing: 0.1,
+            duration: 1.0,
+            gravity: vec![0.0, -9.81],
+            domain: Aabb::new(&[-t, -t], &[2.0 + t, 2.0]),
+            periodic: vec![false, false],
+            fluids: vec![FluidMaterial {
+                name: "water".into(),
+                density: 1000.0,
+                viscosity: 1e-3,
+            }],
+            regions: vec![FluidRegion {
+                material: 0,
+                shape: RegionShape::BelowLevel(1.0),
+            }],
+            walls: vec![
+                Wall::Box(Aabb::new(&[-1.0, -1.0], &[0.0, 2.0])),
+                Wall::Box(Aabb::new(&[-1.0, -1.0], &[3.0, 0.0])),
+                Wall::Box(Aabb::new(&[2.0, -1.0], &[3.0, 2.0])),
+            ],
+            numerics: Numerics::default(),
+            output: OutputSettings::default(),
+        }
+    }
+
+    #[test]
+    fn fluid_fills_below_level_and_walls_make_a_shell() {
+        let s = tank_scene();
+        let f = place_fluid::<2>(&s);
+        assert_eq!(f.len(), 20 * 10);
+        let w = place_walls::<2>(&s);
+        // Three layers (ceil(2 x 1.5)). Left: 3 columns x 24 rows (y = -0.35 .. 1.95) plus 3
+        // points under its top face (x = -0.35); bottom: 28 x 3 less the 9 points the left wall
+        // took; right: 72 + 3 less 9 likewise.
+        assert_eq!(w.len(), 75 + 75 + 66);
+        let unique: HashSet<_> = w
+            .iter()
+            .map(|p| [(p[0] * 100.0).round() as i64, (p[1] * 100.0).round() as i64])
+            .collect();
+        assert_eq!(unique.len(), w.len());
+        assert!(w.iter().all(|p| p[1] < 0.0 || p[0] < 0.0 || p[0] > 2.0));
+    }
+
+    #[test]
+    fn polyline_bed_is_solid_below() {
+        let bed = vec![[0.0, 0.5], [1.0, 0.0], [3.0, 0.0]];
+        assert!(polyline_distance(&bed, 2.0, 0.2) > 0.0);
+        assert!(polyline_distance(&bed, 2.0, -0.2) < 0.0);
+        assert!(polyline_distance(&bed, 0.2, 0.2) < 0.0); // under the slope
+        assert!((polyline_distance(&bed, 2.0, 0.3) - 0.3).abs() < 1e-12);
+        let mut s = tank_scene();
+        s.walls.push(Wall::Polyline(bed.clone()));
+        let f = place_fluid::<2>(&s);
+        assert!(
+            f.iter()
+                .all(|p| polyline_distance(&bed, p.pos[0], p.pos[1]) >= 0.05 * (1.0 - 1e-6))
+        );
+        let w = place_walls::<2>(&s);
+        assert!(w.len() > 210);
+    }
+}

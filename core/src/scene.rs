@@ -1,0 +1,487 @@
+//! `Scene`: the plain-data contract between any front end (the scenario language, a test, a
+//! script) and the numeric core. SI units and f64 throughout; the dimension is a value.
+//!
+//! A scene is checked by [`Scene::validate`] before anything is allocated; `build` calls it.
+
+use crate::kernel::KernelKind;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Axis-aligned box `[min, max]` (m). In 2D the vectors have two components.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Aabb {
+    /// Lower corner (m).
+    pub min: Vec<f64>,
+    /// Upper corner (m).
+    pub max: Vec<f64>,
+}
+
+impl Aabb {
+    /// Box from its two corners.
+    pub fn new(min: &[f64], max: &[f64]) -> Self {
+        Aabb {
+            min: min.to_vec(),
+            max: max.to_vec(),
+        }
+    }
+
+    /// Extent along axis `d` (m).
+    pub fn len(&self, d: usize) -> f64 {
+        self.max[d] - self.min[d]
+    }
+
+    /// Volume (m^dim; area in 2D).
+    pub fn volume(&self) -> f64 {
+        (0..self.min.len()).map(|d| self.len(d).max(0.0)).product()
+    }
+
+    /// Surface measure (perimeter in 2D, area in 3D).
+    pub fn surface(&self) -> f64 {
+        let dim = self.min.len();
+        (0..dim)
+            .map(|d| {
+                2.0 * (0..dim)
+                    .filter(|&e| e != d)
+                    .map(|e| self.len(e).max(0.0))
+                    .product::<f64>()
+            })
+            .sum()
+    }
+}
+
+/// A Newtonian fluid material.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FluidMaterial {
+    /// Name used in reports and output.
+    pub name: String,
+    /// Reference density rho0 (kg/m3).
+    pub density: f64,
+    /// Dynamic viscosity eta (Pa s); 0 switches the laminar term off for this material.
+    pub viscosity: f64,
+}
+
+/// Where a fluid material starts. Fluid is placed on the lattice x_i = (i + 1/2) dp.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum RegionShape {
+    /// Everything inside the box (and the domain), outside every wall.
+    Box(Aabb),
+    /// Everything in the domain below this height of the last axis (m), outside every wall:
+    /// water above the bed and below a level.
+    BelowLevel(f64),
+}
+
+/// A region filled with one fluid material at rest (hydrostatic when gravity has a vertical part).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FluidRegion {
+    /// Index into [`Scene::fluids`].
+    pub material: usize,
+    /// The region.
+    pub shape: RegionShape,
+}
+
+/// A solid wall, represented by boundary particles.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Wall {
+    /// A solid box (2D or 3D); particles fill its shell to the kernel's depth.
+    Box(Aabb),
+    /// A 2D polyline (m); the solid lies on the right of the direction of travel, so a bed
+    /// given from left to right is solid below. Particles follow the line in layers.
+    Polyline(Vec<[f64; 2]>),
+}
+
+/// How walls act on the fluid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum WallModel {
+    /// Seed eq. 11: Lennard-Jones repulsion (Monaghan 1994) along the normal, plus no-slip
+    /// through the viscous sum with the wall's velocity. Walls are not in the density and
+    /// pressure sums.
+    Repulsive,
+    /// Dummy particles (Adami, Hu & Adams 2012): wall pressure extrapolated from the fluid with
+    /// the hydrostatic correction, walls in the density and pressure sums, no-slip by the
+    /// extrapolated velocity 2 v_wall - v_fluid; the repulsion of seed eq. 11 is kept as a
+    /// backstop with range 0.75 dp, so it acts only on a particle that is passing into the wall.
+    #[default]
+    Dummy,
+}
+
+/// Numerical parameters with their documented defaults.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Numerics {
+    /// Smoothing length over particle spacing, h / dp (default 1.5: the Wendland C2 gradient of a
+    /// linear field on the lattice is then within 0.3%, against 2.6% at 1.3).
+    pub h_over_dp: f64,
+    /// Kernel (default Wendland C2).
+    pub kernel: KernelKind,
+    /// Wall model (default dummy particles with repulsive backstop).
+    pub wall_model: WallModel,
+    /// Expected largest flow speed (m/s). Default sqrt(2 g H) with H the fluid's height.
+    pub max_speed: Option<f64>,
+    /// Ratio c0 / max_speed (default 10: density varies about 1%).
+    pub sound_speed_factor: f64,
+    /// CFL coefficient: dt <= C h / (c0 + v_max) (default 0.25).
+    pub cfl: f64,
+    /// Force coefficient: dt <= C sqrt(h / a_max) (default 0.25).
+    pub force_coef: f64,
+    /// Viscous coefficient: dt <= C h^2 rho / eta (default 0.125).
+    pub viscous_coef: f64,
+    /// delta-SPH density diffusion coefficient (Molteni & Colagrossi 2009), default 0.1; 0 = off.
+    pub delta: f64,
+    /// Monaghan artificial viscosity alpha (default 0.01 for water; 0 = off).
+    pub artificial_viscosity: f64,
+    /// Strength D of the wall repulsion (m2/s2). Default: max_speed^2 (of order g x depth).
+    pub wall_repulsion: Option<f64>,
+    /// Allowed density band rho / rho0 (default [0.7, 1.3]); outside it the run stops.
+    pub density_band: [f64; 2],
+    /// Reorder particles by cell every so many steps, for memory locality (default 25).
+    pub reorder_every: u64,
+    /// Largest number of particles the build accepts (default 20 million).
+    pub max_particles: u64,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Numerics {
+            h_over_dp: 1.5,
+            kernel: KernelKind::WendlandC2,
+            wall_model: WallModel::Dummy,
+            max_speed: None,
+            sound_speed_factor: 10.0,
+            cfl: 0.25,
+            force_coef: 0.25,
+            viscous_coef: 0.125,
+            delta: 0.1,
+            artificial_viscosity: 0.01,
+            wall_repulsion: None,
+            density_band: [0.7, 1.3],
+            reorder_every: 25,
+            max_particles: 20_000_000,
+        }
+    }
+}
+
+/// Output settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+pub struct OutputSettings {
+    /// Write a VTK snapshot every so many seconds of simulated time (None: first and last only).
+    pub vtk_every: Option<f64>,
+}
+
+/// A complete scene in SI units.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Scene {
+    /// Scene name, used in reports and file names.
+    pub name: String,
+    /// 2 or 3.
+    pub dimension: usize,
+    /// Particle spacing dp (m).
+    pub spacing: f64,
+    /// Simulated duration (s).
+    pub duration: f64,
+    /// Body acceleration (m/s2), gravity plus any driving force; the last axis is vertical.
+    pub gravity: Vec<f64>,
+    /// Computational domain (m): a particle more than one spacing outside it stops the run.
+    pub domain: Aabb,
+    /// Periodic axes; a periodic axis repeats with the domain's length along it.
+    pub periodic: Vec<bool>,
+    /// Fluid materials.
+    pub fluids: Vec<FluidMaterial>,
+    /// Initial fluid regions.
+    pub regions: Vec<FluidRegion>,
+    /// Walls and bathymetry.
+    pub walls: Vec<Wall>,
+    /// Numerical parameters.
+    pub numerics: Numerics,
+    /// Output settings.
+    pub output: OutputSettings,
+}
+
+/// What is wrong with a scene. Messages say what to change.
+#[derive(Debug, Error, PartialEq)]
+pub enum SceneError {
+    /// Dimension other than 2 or 3.
+    #[error("dimension must be 2 or 3, got {0}")]
+    Dimension(usize),
+    /// A vector has the wrong number of components.
+    #[error("{what} has {got} components; a {dim}D scene needs {dim}")]
+    Components {
+        /// Which vector.
+        what: String,
+        /// Its length.
+        got: usize,
+        /// The scene's dimension.
+        dim: usize,
+    },
+    /// A value that must be positive and finite is not.
+    #[error("{what} must be positive and finite, got {value}")]
+    NotPositive {
+        /// Which value.
+        what: String,
+        /// The value.
+        value: f64,
+    },
+    /// A value that must be finite is not.
+    #[error("{what} must be finite, got {value}")]
+    NotFinite {
+        /// Which value.
+        what: String,
+        /// The value.
+        value: f64,
+    },
+    /// A box with min >= max along an axis.
+    #[error("{what}: min must be below max on every axis")]
+    EmptyBox {
+        /// Which box.
+        what: String,
+    },
+    /// A region names a material that does not exist.
+    #[error("region {region} uses material {material}, but only {count} fluids are defined")]
+    NoSuchMaterial {
+        /// Region index.
+        region: usize,
+        /// Material index.
+        material: usize,
+        /// Number of fluids.
+        count: usize,
+    },
+    /// A polyline wall in 3D or with fewer than two points.
+    #[error("polyline wall {0}: needs at least two points and a 2D scene")]
+    Polyline(usize),
+    /// The estimated particle count exceeds the limit.
+    #[error(
+        "about {estimate} particles estimated, above the limit of {limit}: use a coarser spacing or a smaller domain"
+    )]
+    TooManyParticles {
+        /// Estimated particle count.
+        estimate: u64,
+        /// The limit.
+        limit: u64,
+    },
+    /// A periodic axis too short for the kernel.
+    #[error(
+        "periodic axis {axis} is {len} m long; it must hold at least 3 kernel supports ({need} m)"
+    )]
+    PeriodTooShort {
+        /// Axis.
+        axis: usize,
+        /// Domain length.
+        len: f64,
+        /// Needed length.
+        need: f64,
+    },
+    /// No fluid at all.
+    #[error("the scene has no fluid region")]
+    NoFluid,
+    /// A wave speed cannot be derived.
+    #[error("cannot derive the sound speed: gravity has no vertical part; set numerics.max_speed")]
+    NoSpeedScale,
+}
+
+fn positive(what: &str, value: f64) -> Result<(), SceneError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(SceneError::NotPositive {
+            what: what.into(),
+            value,
+        })
+    }
+}
+
+fn finite_vec(what: &str, v: &[f64], dim: usize) -> Result<(), SceneError> {
+    if v.len() != dim {
+        return Err(SceneError::Components {
+            what: what.into(),
+            got: v.len(),
+            dim,
+        });
+    }
+    for &x in v {
+        if !x.is_finite() {
+            return Err(SceneError::NotFinite {
+                what: what.into(),
+                value: x,
+            });
+        }
+    }
+    Ok(())
+}
+
+fn check_box(what: &str, b: &Aabb, dim: usize) -> Result<(), SceneError> {
+    finite_vec(&format!("{what} min"), &b.min, dim)?;
+    finite_vec(&format!("{what} max"), &b.max, dim)?;
+    if (0..dim).any(|d| b.min[d] >= b.max[d]) {
+        return Err(SceneError::EmptyBox { what: what.into() });
+    }
+    Ok(())
+}
+
+impl Scene {
+    /// Number of wall layers needed so the kernel of a particle at a wall is complete.
+    pub fn wall_layers(&self) -> usize {
+        (2.0 * self.numerics.h_over_dp).ceil() as usize
+    }
+
+    /// Checks the scene for values the core cannot use, and estimates its size before any
+    /// allocation. Everything `build` relies on is checked here.
+    pub fn validate(&self) -> Result<(), SceneError> {
+        let dim = self.dimension;
+        if dim != 2 && dim != 3 {
+            return Err(SceneError::Dimension(dim));
+        }
+        positive("spacing", self.spacing)?;
+        positive("duration", self.duration)?;
+        finite_vec("gravity", &self.gravity, dim)?;
+        check_box("domain", &self.domain, dim)?;
+        if self.periodic.len() != dim {
+            return Err(SceneError::Components {
+                what: "periodic".into(),
+                got: self.periodic.len(),
+                dim,
+            });
+        }
+        let n = &self.numerics;
+        positive("h_over_dp", n.h_over_dp)?;
+        positive("sound_speed_factor", n.sound_speed_factor)?;
+        positive("cfl", n.cfl)?;
+        positive("force_coef", n.force_coef)?;
+        positive("viscous_coef", n.viscous_coef)?;
+        if let Some(v) = n.max_speed {
+            positive("max_speed", v)?;
+        }
+        if let Some(v) = n.wall_repulsion {
+            positive("wall_repulsion", v)?;
+        }
+        for (what, v) in [
+            ("delta", n.delta),
+            ("artificial_viscosity", n.artificial_viscosity),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(SceneError::NotFinite {
+                    what: what.into(),
+                    value: v,
+                });
+            }
+        }
+        let [lo, hi] = n.density_band;
+        if !(lo > 0.0 && lo < 1.0 && hi > 1.0 && hi.is_finite()) {
+            return Err(SceneError::NotFinite {
+                what: "density_band (needs 0 < low < 1 < high)".into(),
+                value: n.density_band[0],
+            });
+        }
+        if let Some(e) = self.output.vtk_every {
+            positive("output interval", e)?;
+        }
+        let support = 2.0 * n.h_over_dp * self.spacing;
+        for d in 0..dim {
+            if self.periodic[d] && self.domain.len(d) < 3.0 * support {
+                return Err(SceneError::PeriodTooShort {
+                    axis: d,
+                    len: self.domain.len(d),
+                    need: 3.0 * support,
+                });
+            }
+        }
+        if self.fluids.is_empty() || self.regions.is_empty() {
+            return Err(SceneError::NoFluid);
+        }
+        for (i, f) in self.fluids.iter().enumerate() {
+            positive(&format!("density of fluid {i} ({})", f.name), f.density)?;
+            if !(f.viscosity.is_finite() && f.viscosity >= 0.0) {
+                return Err(SceneError::NotFinite {
+                    what: format!("viscosity of fluid {i} ({})", f.name),
+                    value: f.viscosity,
+                });
+            }
+        }
+        for (i, r) in self.regions.iter().enumerate() {
+            if r.material >= self.fluids.len() {
+                return Err(SceneError::NoSuchMaterial {
+                    region: i,
+                    material: r.material,
+                    count: self.fluids.len(),
+                });
+            }
+            match &r.shape {
+                RegionShape::Box(b) => check_box(&format!("region {i}"), b, dim)?,
+                RegionShape::BelowLevel(l) => {
+                    if !l.is_finite() {
+                        return Err(SceneError::NotFinite {
+                            what: format!("level of region {i}"),
+                            value: *l,
+                        });
+                    }
+                }
+            }
+        }
+        for (i, w) in self.walls.iter().enumerate() {
+            match w {
+                Wall::Box(b) => check_box(&format!("wall {i}"), b, dim)?,
+                Wall::Polyline(p) => {
+                    if dim != 2 || p.len() < 2 {
+                        return Err(SceneError::Polyline(i));
+                    }
+                    for q in p {
+                        finite_vec(&format!("wall {i} point"), q, 2)?;
+                    }
+                }
+            }
+        }
+        if n.max_speed.is_none() && self.gravity[dim - 1] == 0.0 {
+            return Err(SceneError::NoSpeedScale);
+        }
+        let estimate = self.estimate_particles();
+        if estimate > n.max_particles {
+            return Err(SceneError::TooManyParticles {
+                estimate,
+                limit: n.max_particles,
+            });
+        }
+        Ok(())
+    }
+
+    /// Upper estimate of the particle count from the regions' and walls' measures, computed
+    /// without allocating (used to refuse absurd sizes before any allocation).
+    pub fn estimate_particles(&self) -> u64 {
+        let dim = self.dimension.clamp(2, 3);
+        let cell = self.spacing.powi(dim as i32);
+        let depth = self.wall_layers() as f64 * self.spacing;
+        let mut total = 0.0f64;
+        for r in &self.regions {
+            let v = match &r.shape {
+                RegionShape::Box(b) => clip(b, &self.domain).volume(),
+                RegionShape::BelowLevel(level) => {
+                    let mut b = self.domain.clone();
+                    b.max[dim - 1] = level.min(b.max[dim - 1]);
+                    b.volume()
+                }
+            };
+            total += v / cell;
+        }
+        for w in &self.walls {
+            total += match w {
+                Wall::Box(b) => b.volume().min(b.surface() * depth) / cell,
+                Wall::Polyline(p) => {
+                    let len: f64 = p
+                        .windows(2)
+                        .map(|s| ((s[1][0] - s[0][0]).powi(2) + (s[1][1] - s[0][1]).powi(2)).sqrt())
+                        .sum();
+                    (len / self.spacing + p.len() as f64) * self.wall_layers() as f64
+                }
+            };
+        }
+        if total.is_finite() {
+            total.ceil().min(u64::MAX as f64) as u64
+        } else {
+            u64::MAX
+        }
+    }
+}
+
+fn clip(b: &Aabb, domain: &Aabb) -> Aabb {
+    let dim = b.min.len().min(domain.min.len());
+    Aabb {
+        min: (0..dim).map(|d| b.min[d].max(domain.min[d])).collect(),
+        max: (0..dim).map(|d| b.max[d].min(domain.max[d])).collect(),
+    }
+}
