@@ -1,0 +1,312 @@
+//! Uniform cell grid for the neighbour search: cell size >= kernel support, counting sort of
+//! particles by cell, and a gather loop over the 3^D cells around a point. Periodic axes wrap
+//! with the image shift applied to the neighbour's position.
+//!
+//! The order in which neighbours are visited depends only on positions (cells in a fixed order,
+//! particles in a cell by index), so sums are identical for any number of threads.
+
+use crate::real::{Real, Vector};
+
+/// Cell grid over a box, rebuilt from positions with a counting sort.
+#[derive(Clone, Debug)]
+pub struct CellGrid<T: Real, const D: usize> {
+    origin: Vector<T, D>,
+    inv_cell: Vector<T, D>,
+    dims: [usize; D],
+    strides: [usize; D],
+    periodic: [bool; D],
+    period: Vector<T, D>,
+    support2: T,
+    /// cell_start[c]..cell_start[c + 1] indexes `sorted` for the particles of cell c.
+    cell_start: Vec<u32>,
+    /// Particle indices ordered by cell (stable within a cell).
+    sorted: Vec<u32>,
+    cell_of: Vec<u32>,
+}
+
+impl<T: Real, const D: usize> CellGrid<T, D> {
+    /// Grid covering `[min, max]` with cells of at least `support`. A periodic axis is divided
+    /// into whole cells over exactly its length (it must hold 3 or more); other axes get one
+    /// margin cell on each side.
+    pub fn new(min: &[f64], max: &[f64], periodic: &[bool], support: f64) -> Self {
+        let mut origin = Vector::<T, D>::zeros();
+        let mut inv_cell = Vector::<T, D>::zeros();
+        let mut period = Vector::<T, D>::zeros();
+        let mut dims = [1usize; D];
+        let mut per = [false; D];
+        for d in 0..D {
+            let len = max[d] - min[d];
+            if periodic.get(d).copied().unwrap_or(false) {
+                let n = ((len / support).floor() as usize).max(3);
+                dims[d] = n;
+                origin[d] = T::of(min[d]);
+                inv_cell[d] = T::of(n as f64 / len);
+                period[d] = T::of(len);
+                per[d] = true;
+            } else {
+                let n = (len / support).ceil() as usize + 2;
+                dims[d] = n;
+                origin[d] = T::of(min[d] - support);
+                inv_cell[d] = T::of(1.0 / support);
+            }
+        }
+        let mut strides = [1usize; D];
+        for d in 1..D {
+            strides[d] = strides[d - 1] * dims[d - 1];
+        }
+        let ncells = strides[D - 1] * dims[D - 1];
+        CellGrid {
+            origin,
+            inv_cell,
+            dims,
+            strides,
+            periodic: per,
+            period,
+            support2: T::of(support * support),
+            cell_start: vec![0; ncells + 1],
+            sorted: Vec::new(),
+            cell_of: Vec::new(),
+        }
+    }
+
+    /// Number of cells.
+    pub fn cells(&self) -> usize {
+        self.cell_start.len() - 1
+    }
+
+    #[inline(always)]
+    fn coord(&self, x: &Vector<T, D>) -> [usize; D] {
+        std::array::from_fn(|d| {
+            let c = ((x[d] - self.origin[d]) * self.inv_cell[d]).floor();
+            let c = c.to_f64();
+            // Out-of-range (and NaN) positions are clamped; the health check reports them.
+            if c >= 0.0 {
+                (c as usize).min(self.dims[d] - 1)
+            } else {
+                0
+            }
+        })
+    }
+
+    /// Linear cell index of a position.
+    #[inline(always)]
+    pub fn cell_index(&self, x: &Vector<T, D>) -> usize {
+        let c = self.coord(x);
+        (0..D).map(|d| c[d] * self.strides[d]).sum()
+    }
+
+    /// Counting sort of `positions` by cell.
+    pub fn rebuild(&mut self, positions: &[Vector<T, D>]) {
+        let n = positions.len();
+        let mut cell_of = std::mem::take(&mut self.cell_of);
+        cell_of.clear();
+        cell_of.extend(positions.iter().map(|x| self.cell_index(x) as u32));
+        self.cell_of = cell_of;
+        self.cell_start.iter_mut().for_each(|c| *c = 0);
+        for &c in &self.cell_of {
+            self.cell_start[c as usize + 1] += 1;
+        }
+        for c in 0..self.cells() {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        self.sorted.resize(n, 0);
+        // Scatter with a running cursor per cell; reuse the last slot as scratch via a copy.
+        let mut cursor: Vec<u32> = self.cell_start[..self.cells()].to_vec();
+        for (i, &c) in self.cell_of.iter().enumerate() {
+            let slot = &mut cursor[c as usize];
+            self.sorted[*slot as usize] = i as u32;
+            *slot += 1;
+        }
+    }
+
+    /// Particle indices in cell order (a permutation for reordering the particle store).
+    pub fn order(&self) -> &[u32] {
+        &self.sorted
+    }
+
+    /// Calls `f(b, r_ab, r2)` for every particle b of `positions` within the support of `x`
+    /// (strictly closer than the support), where r_ab = x - x_b with periodic images resolved.
+    /// `positions` must be the slice the grid was last rebuilt from. The point itself is
+    /// included when it is in `positions` (r2 = 0); callers skip it.
+    #[inline(always)]
+    pub fn for_each_neighbour<F>(&self, x: &Vector<T, D>, positions: &[Vector<T, D>], mut f: F)
+    where
+        F: FnMut(usize, Vector<T, D>, T),
+    {
+        let c = self.coord(x);
+        let mut off = [0usize; D]; // 0, 1, 2 meaning -1, 0, +1
+        'cells: loop {
+            let mut lin = 0usize;
+            let mut shift = Vector::<T, D>::zeros();
+            let mut valid = true;
+            for d in 0..D {
+                let cd = c[d] as isize + off[d] as isize - 1;
+                let n = self.dims[d] as isize;
+                let cd = if cd < 0 {
+                    if self.periodic[d] {
+                        shift[d] = -self.period[d];
+                        cd + n
+                    } else {
+                        valid = false;
+                        0
+                    }
+                } else if cd >= n {
+                    if self.periodic[d] {
+                        shift[d] = self.period[d];
+                        cd - n
+                    } else {
+                        valid = false;
+                        0
+                    }
+                } else {
+                    cd
+                };
+                lin += cd as usize * self.strides[d];
+            }
+            if valid {
+                let (s, e) = (
+                    self.cell_start[lin] as usize,
+                    self.cell_start[lin + 1] as usize,
+                );
+                for &b in &self.sorted[s..e] {
+                    let b = b as usize;
+                    // x - (x_b + shift): the image of b next to x.
+                    let r = x - positions[b] - shift;
+                    let r2 = r.norm_squared();
+                    if r2 < self.support2 {
+                        f(b, r, r2);
+                    }
+                }
+            }
+            let mut d = 0;
+            loop {
+                off[d] += 1;
+                if off[d] < 3 {
+                    break;
+                }
+                off[d] = 0;
+                d += 1;
+                if d == D {
+                    break 'cells;
+                }
+            }
+        }
+    }
+
+    /// Wraps a position into the periodic axes' range.
+    #[inline(always)]
+    pub fn wrap(&self, x: &mut Vector<T, D>) {
+        for d in 0..D {
+            if self.periodic[d] {
+                let l = self.period[d];
+                let o = self.origin[d];
+                if x[d] < o {
+                    x[d] += l;
+                } else if x[d] >= o + l {
+                    x[d] -= l;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Small deterministic generator (xorshift) so the test needs no extra crate.
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    fn brute<T: Real, const D: usize>(
+        x: &Vector<T, D>,
+        pos: &[Vector<T, D>],
+        support: f64,
+        period: &[Option<f64>],
+    ) -> Vec<usize> {
+        let mut out = Vec::new();
+        for (b, xb) in pos.iter().enumerate() {
+            let mut r2 = 0.0;
+            for d in 0..D {
+                let mut dx = x[d].to_f64() - xb[d].to_f64();
+                if let Some(l) = period[d] {
+                    dx -= l * (dx / l).round();
+                }
+                r2 += dx * dx;
+            }
+            if r2 < support * support {
+                out.push(b);
+            }
+        }
+        out
+    }
+
+    fn check<T: Real, const D: usize>(seed: u64, periodic: bool, on_edges: bool) {
+        let mut rng = Rng(seed);
+        let (lo, hi, support) = (0.0, 1.0, 0.13);
+        let per: Vec<bool> = (0..D).map(|d| periodic && d == 0).collect();
+        let period: Vec<Option<f64>> = per
+            .iter()
+            .map(|&p| if p { Some(hi - lo) } else { None })
+            .collect();
+        let mut grid = CellGrid::<T, D>::new(&[lo; D], &[hi; D], &per, support);
+        let pos: Vec<Vector<T, D>> = (0..600)
+            .map(|i| {
+                Vector::<T, D>::from_fn(|_, _| {
+                    let u = rng.next();
+                    if on_edges && i % 2 == 0 {
+                        // exactly on cell boundaries and at the support distance grid
+                        T::of((u * 7.0).floor() * support)
+                    } else {
+                        T::of(lo + u * (hi - lo) * 0.999)
+                    }
+                })
+            })
+            .collect();
+        grid.rebuild(&pos);
+        for x in &pos {
+            let mut got = Vec::new();
+            grid.for_each_neighbour(x, &pos, |b, r, r2| {
+                assert!((r.norm_squared() - r2).abs() <= T::of(1e-6));
+                got.push(b);
+            });
+            got.sort();
+            let want = brute(x, &pos, support, &period);
+            // A pair exactly at the support radius may fall either way after rounding; allow
+            // only pairs whose distance is within rounding of the support to differ.
+            let sym: Vec<usize> = got
+                .iter()
+                .filter(|b| !want.contains(b))
+                .chain(want.iter().filter(|b| !got.contains(b)))
+                .copied()
+                .collect();
+            for b in sym {
+                let r = brute(x, &pos[b..=b], support * (1.0 + 1e-5), &period).len()
+                    - brute(x, &pos[b..=b], support * (1.0 - 1e-5), &period).len();
+                assert_eq!(r, 1, "neighbour {b} of {x:?} differs from brute force");
+            }
+        }
+    }
+
+    #[test]
+    fn neighbours_match_brute_force() {
+        for seed in [1u64, 7, 99] {
+            check::<f64, 2>(seed, false, false);
+            check::<f64, 3>(seed, false, false);
+            check::<f32, 2>(seed, false, false);
+            check::<f32, 3>(seed, false, false);
+            check::<f64, 2>(seed, true, false);
+            check::<f32, 3>(seed, true, false);
+            check::<f64, 2>(seed, false, true);
+            check::<f64, 3>(seed, true, true);
+            check::<f32, 2>(seed, true, true);
+        }
+    }
+}
