@@ -1,0 +1,184 @@
+//! `build::<T, D>(&Scene)`: validates the scene, places particles, resolves parameters,
+//! derives the model plan and primes the first accelerations.
+
+use crate::eos::{Tait, hydrostatic_density};
+use crate::geometry::{place_fluid, place_walls};
+use crate::grid::CellGrid;
+use crate::particles::{FluidParticles, WallParticles};
+use crate::plan::ModelPlan;
+use crate::real::{Real, Vector, vector_from};
+use crate::scene::{Scene, SceneError, WallModel};
+use crate::sim::{Params, Simulation};
+use crate::timestep::{DtLimit, DtStats};
+use thiserror::Error;
+
+/// Why a scene could not be built.
+#[derive(Debug, Error, PartialEq)]
+pub enum BuildError {
+    /// The scene failed validation.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// The solver's dimension does not match the scene.
+    #[error("the scene is {scene}D but the solver was built for {solver}D")]
+    Dimension {
+        /// Scene dimension.
+        scene: usize,
+        /// Solver dimension.
+        solver: usize,
+    },
+    /// No lattice point of any region is inside the domain and outside the walls.
+    #[error(
+        "no fluid particle could be placed: every region is outside the domain or inside a wall"
+    )]
+    NoFluidParticles,
+    /// More materials than the particle store can index.
+    #[error("{0} fluid materials; at most 65535 are supported")]
+    TooManyMaterials(usize),
+}
+
+/// Builds a runnable simulation from a scene. See the module documentation.
+pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>, BuildError> {
+    if scene.dimension != D {
+        return Err(BuildError::Dimension {
+            scene: scene.dimension,
+            solver: D,
+        });
+    }
+    scene.validate()?;
+    if scene.fluids.len() > u16::MAX as usize {
+        return Err(BuildError::TooManyMaterials(scene.fluids.len()));
+    }
+    let seeds = place_fluid::<D>(scene);
+    if seeds.is_empty() {
+        return Err(BuildError::NoFluidParticles);
+    }
+    let wall_pos = place_walls::<D>(scene);
+    let n = &scene.numerics;
+    let dp = scene.spacing;
+    let h = n.h_over_dp * dp;
+    let support = 2.0 * h;
+    let cell = dp.powi(D as i32);
+
+    // Speed scale: the free-fall speed over the fluid's height unless the scene gives one.
+    let g_down = (-scene.gravity[D - 1]).max(0.0);
+    let z_min = seeds
+        .iter()
+        .map(|s| s.pos[D - 1])
+        .fold(f64::INFINITY, f64::min)
+        - 0.5 * dp;
+    let z_top = seeds
+        .iter()
+        .map(|s| s.surface)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let max_speed = n
+        .max_speed
+        .unwrap_or_else(|| (2.0 * g_down * (z_top - z_min).max(dp)).sqrt());
+    let c0 = n.sound_speed_factor * max_speed;
+    let rho_ref = scene.fluids.iter().map(|f| f.density).fold(0.0, f64::max);
+    let eos = Tait::<T>::new(rho_ref, c0);
+    let b = eos.b.to_f64();
+
+    let mut fluid = FluidParticles::<T, D>::default();
+    for (i, s) in seeds.iter().enumerate() {
+        let mat = &scene.fluids[s.material];
+        let rho = if g_down > 0.0 {
+            hydrostatic_density(mat.density, b, g_down, s.surface - s.pos[D - 1])
+        } else {
+            mat.density
+        };
+        fluid.pos.push(vector_from::<T, D>(s.pos.as_slice()));
+        fluid.vel.push(Vector::zeros());
+        fluid.rho.push(T::of(rho));
+        fluid.pres.push(T::zero());
+        fluid.mass.push(T::of(rho * cell));
+        fluid.visc.push(T::of(mat.viscosity));
+        fluid.acc.push(Vector::zeros());
+        fluid.drho.push(T::zero());
+        fluid.material.push(s.material as u16);
+        fluid.id.push(i as u32);
+    }
+
+    let wall_rho0 = scene.fluids[0].density;
+    let nw = wall_pos.len();
+    let walls = WallParticles::<T, D> {
+        pos: wall_pos
+            .iter()
+            .map(|p| vector_from::<T, D>(p.as_slice()))
+            .collect(),
+        vel: vec![Vector::zeros(); nw],
+        mass: vec![T::of(wall_rho0 * cell); nw],
+        pres: vec![T::zero(); nw],
+        rho: vec![T::of(wall_rho0); nw],
+        vel_visc: vec![Vector::zeros(); nw],
+    };
+
+    let fluid_grid = CellGrid::<T, D>::new(
+        &scene.domain.min,
+        &scene.domain.max,
+        &scene.periodic,
+        support,
+    );
+    let mut wall_grid = fluid_grid.clone();
+    wall_grid.rebuild(&walls.pos);
+
+    let nu_max = scene
+        .fluids
+        .iter()
+        .map(|f| f.viscosity / f.density)
+        .fold(0.0, f64::max);
+    let params = Params::<T, D> {
+        dp,
+        h,
+        kernel: n.kernel,
+        eos,
+        rho0: scene.fluids.iter().map(|f| T::of(f.density)).collect(),
+        hydro: scene
+            .fluids
+            .iter()
+            .map(|f| T::of(f.density / (c0 * c0)))
+            .collect(),
+        material_names: scene.fluids.iter().map(|f| f.name.clone()).collect(),
+        gravity: vector_from::<T, D>(&scene.gravity),
+        hydro_gravity: Vector::<T, D>::from_fn(|d, _| {
+            if d == D - 1 {
+                T::of(scene.gravity[D - 1])
+            } else {
+                T::zero()
+            }
+        }),
+        diffusion: T::of(2.0 * n.delta * h * c0),
+        alpha_c0_h: T::of(n.artificial_viscosity * c0 * h),
+        repulsion: T::of(n.wall_repulsion.unwrap_or(max_speed * max_speed)),
+        repulsion_range: T::of(match n.wall_model {
+            WallModel::Repulsive => dp,
+            WallModel::Dummy => 0.75 * dp,
+        }),
+        nu_max,
+        dt_coef: [n.cfl, n.force_coef, n.viscous_coef],
+        // A particle counts as lost once it is a spacing beyond the domain (past the centre of
+        // a wall's first particle layer when the wall face is the domain's edge).
+        domain_min: vector_from::<T, D>(&scene.domain.min)
+            - Vector::<T, D>::from_element(T::of(dp)),
+        domain_max: vector_from::<T, D>(&scene.domain.max)
+            + Vector::<T, D>::from_element(T::of(dp)),
+        density_band: n.density_band,
+        reorder_every: n.reorder_every,
+        max_speed,
+        wall_rho0: T::of(wall_rho0),
+    };
+    let mut sim = Simulation {
+        name: scene.name.clone(),
+        fluid,
+        walls,
+        params,
+        plan: ModelPlan::for_scene(scene),
+        fluid_grid,
+        wall_grid,
+        time: 0.0,
+        steps: 0,
+        next_dt: (0.0, DtLimit::Cfl),
+        dt_stats: DtStats::default(),
+    };
+    sim.prime();
+    Ok(sim)
+}

@@ -1,0 +1,66 @@
+//! Dummy-wall extrapolation (Adami, Hu & Adams 2012, eqs. 22-28): every wall particle takes
+//! from its fluid neighbours
+//!   p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f x_wf W_wf] / sum_f W_wf,
+//! its density from the EOS, and for no-slip the velocity 2 v_w - sum_f v_f W_wf / sum_f W_wf.
+//! Wall pressure is kept non-negative so that walls never pull fluid.
+
+use super::{FluidView, MIN_CHUNK};
+use crate::eos::Tait;
+use crate::grid::CellGrid;
+use crate::kernel::Kernel;
+use crate::particles::WallParticles;
+use crate::real::{Real, Vector};
+use rayon::prelude::*;
+
+/// Updates `pres`, `rho` and `vel_visc` of every wall particle from the fluid.
+#[allow(clippy::too_many_arguments)]
+pub fn run<T: Real, K: Kernel<T>, const D: usize>(
+    kernel: &K,
+    eos: &Tait<T>,
+    rho0: T,
+    gravity: &Vector<T, D>,
+    fluid: FluidView<'_, T, D>,
+    fgrid: &CellGrid<T, D>,
+    walls: &mut WallParticles<T, D>,
+) {
+    let WallParticles {
+        pos,
+        vel,
+        pres,
+        rho,
+        vel_visc,
+        ..
+    } = walls;
+    let (pos, vel) = (&*pos, &*vel);
+    pres.par_iter_mut()
+        .zip(rho.par_iter_mut())
+        .zip(vel_visc.par_iter_mut())
+        .enumerate()
+        .with_min_len(MIN_CHUNK)
+        .for_each(|(w, ((p_out, rho_out), v_out))| {
+            let xw = pos[w];
+            let mut sw = T::zero();
+            let mut sp = T::zero();
+            let mut srx = Vector::<T, D>::zeros();
+            let mut sv = Vector::<T, D>::zeros();
+            fgrid.for_each_neighbour(&xw, fluid.pos, |f, r, r2| {
+                let wk = kernel.w(r2.sqrt());
+                sw += wk;
+                sp += fluid.pres[f] * wk;
+                srx += r * (fluid.rho[f] * wk);
+                sv += fluid.vel[f] * wk;
+            });
+            if sw > T::zero() {
+                // Static walls: a_w = 0.
+                let p = (sp + gravity.dot(&srx)) / sw;
+                let p = if p > T::zero() { p } else { T::zero() };
+                *p_out = p;
+                *rho_out = eos.density(p, rho0);
+                *v_out = vel[w] * T::of(2.0) - sv / sw;
+            } else {
+                *p_out = T::zero();
+                *rho_out = rho0;
+                *v_out = vel[w];
+            }
+        });
+}

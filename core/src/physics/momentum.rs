@@ -1,0 +1,118 @@
+//! Momentum pass: pressure, body force, laminar and artificial viscosity over inner pairs;
+//! dummy-wall pressure, wall viscosity (no-slip) and the wall repulsion over contact pairs.
+
+use super::{FluidView, MIN_CHUNK, WallView, pair};
+use crate::grid::CellGrid;
+use crate::kernel::Kernel;
+use crate::real::{Real, Vector};
+use rayon::prelude::*;
+
+/// Constants of the momentum pass.
+#[derive(Clone, Copy, Debug)]
+pub struct MomentumConsts<T: Real, const D: usize> {
+    /// Body acceleration (m/s2).
+    pub gravity: Vector<T, D>,
+    /// 0.01 h^2, the regulariser of the viscous terms.
+    pub eps2: T,
+    /// alpha c0 h of the artificial viscosity.
+    pub alpha_c0_h: T,
+    /// Repulsion strength D (m2/s2).
+    pub repulsion: T,
+    /// Repulsion range r0.
+    pub r0: T,
+}
+
+/// Acceleration of every fluid particle into `out`.
+///
+/// `LAMINAR`: Morris viscosity (fluid and walls); `ARTIFICIAL`: Monaghan viscosity between fluid
+/// particles; `DUMMY`: wall particles enter the pressure sum with their extrapolated pressure.
+/// The wall repulsion always acts where walls exist.
+#[allow(clippy::too_many_arguments)]
+pub fn run<
+    T: Real,
+    K: Kernel<T>,
+    const D: usize,
+    const LAMINAR: bool,
+    const ARTIFICIAL: bool,
+    const DUMMY: bool,
+>(
+    kernel: &K,
+    c: &MomentumConsts<T, D>,
+    fluid: FluidView<'_, T, D>,
+    fgrid: &CellGrid<T, D>,
+    walls: WallView<'_, T, D>,
+    wgrid: &CellGrid<T, D>,
+    out: &mut [Vector<T, D>],
+) {
+    out.par_iter_mut()
+        .enumerate()
+        .with_min_len(MIN_CHUNK)
+        .for_each(|(a, out)| {
+            let xa = fluid.pos[a];
+            let va = fluid.vel[a];
+            let rho_a = fluid.rho[a];
+            let p_a = fluid.pres[a];
+            let mu_a = fluid.visc[a];
+            let mut acc = c.gravity;
+            fgrid.for_each_neighbour(&xa, fluid.pos, |b, r, r2| {
+                if b == a {
+                    return;
+                }
+                let f = kernel.f(r2.sqrt());
+                let m_b = fluid.mass[b];
+                let rho_b = fluid.rho[b];
+                acc += pair::pressure(m_b, p_a, fluid.pres[b], rho_a, rho_b, f, &r);
+                if LAMINAR || ARTIFICIAL {
+                    let v_ab = va - fluid.vel[b];
+                    if LAMINAR {
+                        acc += pair::laminar(
+                            m_b,
+                            mu_a + fluid.visc[b],
+                            rho_a,
+                            rho_b,
+                            f,
+                            r2,
+                            c.eps2,
+                            &v_ab,
+                        );
+                    }
+                    if ARTIFICIAL {
+                        acc += pair::artificial(
+                            m_b,
+                            rho_a,
+                            rho_b,
+                            c.alpha_c0_h,
+                            f,
+                            &r,
+                            r2,
+                            c.eps2,
+                            &v_ab,
+                        );
+                    }
+                }
+            });
+            wgrid.for_each_neighbour(&xa, walls.pos, |w, r, r2| {
+                let f = kernel.f(r2.sqrt());
+                let m_w = walls.mass[w];
+                let rho_w = walls.rho[w];
+                if DUMMY {
+                    acc += pair::pressure(m_w, p_a, walls.pres[w], rho_a, rho_w, f, &r);
+                }
+                if LAMINAR {
+                    // No-slip: the wall particle's viscous velocity (its own for repulsive walls).
+                    acc += pair::laminar(
+                        m_w,
+                        mu_a + mu_a,
+                        rho_a,
+                        rho_w,
+                        f,
+                        r2,
+                        c.eps2,
+                        &(va - walls.vel_visc[w]),
+                    );
+                }
+                acc += pair::repulsion(c.repulsion, c.r0, &r, r2);
+            });
+            *out = acc;
+        });
+}

@@ -1,0 +1,98 @@
+//! The model plan: which terms a scene needs, decided once at build time. Passes that a scene
+//! does not need are not run at all.
+
+use crate::scene::{Scene, WallModel};
+use serde::Serialize;
+use std::fmt;
+
+/// Which physics terms run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ModelPlan {
+    /// Laminar (Morris et al. 1997) viscosity: some material has eta > 0.
+    pub laminar_viscosity: bool,
+    /// Monaghan artificial viscosity: alpha > 0.
+    pub artificial_viscosity: bool,
+    /// delta-SPH density diffusion: delta > 0.
+    pub density_diffusion: bool,
+    /// The scene has walls.
+    pub walls: bool,
+    /// Wall model used when there are walls.
+    pub wall_model: WallModel,
+    /// Number of fluid materials (phases); above 1 the interface treatment would run.
+    pub phases: usize,
+    /// Periodic axes.
+    pub periodic: Vec<bool>,
+}
+
+impl ModelPlan {
+    /// Derives the plan from a scene.
+    pub fn for_scene(scene: &Scene) -> Self {
+        ModelPlan {
+            laminar_viscosity: scene.fluids.iter().any(|f| f.viscosity > 0.0),
+            artificial_viscosity: scene.numerics.artificial_viscosity > 0.0,
+            density_diffusion: scene.numerics.delta > 0.0,
+            walls: !scene.walls.is_empty(),
+            wall_model: scene.numerics.wall_model,
+            phases: scene.fluids.len(),
+            periodic: scene.periodic.clone(),
+        }
+    }
+
+    /// True when the dummy-wall extrapolation pass runs.
+    pub fn dummy_walls(&self) -> bool {
+        self.walls && self.wall_model == WallModel::Dummy
+    }
+}
+
+impl fmt::Display for ModelPlan {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let on = |b: bool| if b { "on" } else { "off" };
+        writeln!(f, "model plan:")?;
+        writeln!(f, "  continuity + Tait EOS (gamma = 7)      on")?;
+        writeln!(
+            f,
+            "  delta-SPH density diffusion             {}",
+            on(self.density_diffusion)
+        )?;
+        writeln!(f, "  pressure gradient + body force          on")?;
+        writeln!(
+            f,
+            "  laminar viscosity (Morris 1997)         {}",
+            on(self.laminar_viscosity)
+        )?;
+        writeln!(
+            f,
+            "  artificial viscosity (Monaghan)         {}",
+            on(self.artificial_viscosity)
+        )?;
+        let walls = match (self.walls, self.wall_model) {
+            (false, _) => "none".to_string(),
+            (true, WallModel::Repulsive) => "repulsive particles (seed eq. 11)".to_string(),
+            (true, WallModel::Dummy) => {
+                "dummy particles (Adami 2012) + repulsive backstop".to_string()
+            }
+        };
+        writeln!(f, "  walls                                   {walls}")?;
+        writeln!(
+            f,
+            "  phases                                  {}",
+            self.phases
+        )?;
+        let per: Vec<String> = self
+            .periodic
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| **p)
+            .map(|(d, _)| ["x", "y", "z"][d].to_string())
+            .collect();
+        write!(
+            f,
+            "  periodic axes                           {}",
+            if per.is_empty() {
+                "none".to_string()
+            } else {
+                per.join(", ")
+            }
+        )
+    }
+}

@@ -1,0 +1,406 @@
+//! The simulation state and its time step.
+//!
+//! One step (kick-drift-kick, position Verlet in the density; Monaghan 2005, section 6):
+//!   v^{n+1/2} = v^n + dt/2 a^n
+//!   x^{n+1}   = x^n + dt v^{n+1/2}
+//!   rho^{n+1} = rho^n + dt D(x^{n+1}, v^{n+1/2})          (continuity pass)
+//!   walls     <- extrapolated from (rho^{n+1}, v^{n+1/2})   (dummy walls only)
+//!   a^{n+1}   = a(x^{n+1}, rho^{n+1}, v^{n+1/2})           (momentum pass)
+//!   v^{n+1}   = v^{n+1/2} + dt/2 a^{n+1}
+//! Density is advanced like a position, with the mid-step velocity, which makes the
+//! acoustic part of the scheme the symplectic Stormer-Verlet method.
+
+use crate::eos::Tait;
+use crate::grid::CellGrid;
+use crate::health::{self, HealthError, HealthInput};
+use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
+use crate::particles::{FluidParticles, WallParticles};
+use crate::physics::continuity::{self, ContinuityConsts};
+use crate::physics::momentum::{self, MomentumConsts};
+use crate::physics::{FluidView, WallView, dummy_walls};
+use crate::plan::ModelPlan;
+use crate::real::{Real, Vector};
+use crate::timestep::{DtCandidates, DtLimit, DtStats};
+use rayon::prelude::*;
+
+/// Resolved numerical parameters in the simulation's precision.
+#[derive(Clone, Debug)]
+pub struct Params<T: Real, const D: usize> {
+    /// Particle spacing dp (m).
+    pub dp: f64,
+    /// Smoothing length h (m).
+    pub h: f64,
+    /// Kernel.
+    pub kernel: KernelKind,
+    /// Equation of state (shared stiffness B).
+    pub eos: Tait<T>,
+    /// Reference density per material (kg/m3).
+    pub rho0: Vec<T>,
+    /// rho0 / c0^2 per material.
+    pub hydro: Vec<T>,
+    /// Material names.
+    pub material_names: Vec<String>,
+    /// Body acceleration (m/s2).
+    pub gravity: Vector<T, D>,
+    /// Vertical part of the body acceleration, the only part a still fluid can balance by a
+    /// pressure gradient (so the only part removed from the density diffusion).
+    pub hydro_gravity: Vector<T, D>,
+    /// 2 delta h c0.
+    pub diffusion: T,
+    /// alpha c0 h.
+    pub alpha_c0_h: T,
+    /// Wall repulsion strength D (m2/s2).
+    pub repulsion: T,
+    /// Wall repulsion range r0 (m): dp for repulsive walls (seed eq. 11); 0.75 dp for the
+    /// backstop of dummy walls, so that it only acts on a particle that has come a quarter
+    /// spacing closer than the rest distance. (With r0 = dp the backstop switches on at the
+    /// rest distance of fluid and wall, and a still column bounces on it: a measured 3% to
+    /// 13% growing pressure oscillation over 3 s in the 3D tank.)
+    pub repulsion_range: T,
+    /// Largest kinematic viscosity (m2/s).
+    pub nu_max: f64,
+    /// dt coefficients: CFL, force, viscous.
+    pub dt_coef: [f64; 3],
+    /// Lower corner of the box a particle must stay in: the domain grown by one spacing.
+    pub domain_min: Vector<T, D>,
+    /// Upper corner of that box.
+    pub domain_max: Vector<T, D>,
+    /// Allowed rho / rho0.
+    pub density_band: [f64; 2],
+    /// Reorder particles every so many steps.
+    pub reorder_every: u64,
+    /// Expected largest speed used for c0 (m/s).
+    pub max_speed: f64,
+    /// Reference density for wall particles (first material's).
+    pub wall_rho0: T,
+}
+
+/// A runnable simulation generic over precision `T` and dimension `D`.
+#[derive(Clone, Debug)]
+pub struct Simulation<T: Real, const D: usize> {
+    /// Scene name.
+    pub name: String,
+    /// Fluid particles.
+    pub fluid: FluidParticles<T, D>,
+    /// Wall particles.
+    pub walls: WallParticles<T, D>,
+    /// Parameters.
+    pub params: Params<T, D>,
+    /// Which terms run.
+    pub plan: ModelPlan,
+    pub(crate) fluid_grid: CellGrid<T, D>,
+    pub(crate) wall_grid: CellGrid<T, D>,
+    /// Simulated time (s).
+    pub time: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// dt and limit for the next step.
+    pub next_dt: (f64, DtLimit),
+    /// Statistics of the steps taken.
+    pub dt_stats: DtStats,
+}
+
+impl<T: Real, const D: usize> Simulation<T, D> {
+    /// Number of fluid plus wall particles.
+    pub fn particle_count(&self) -> usize {
+        self.fluid.len() + self.walls.len()
+    }
+
+    fn fluid_view(&self) -> FluidView<'_, T, D> {
+        let f = &self.fluid;
+        FluidView {
+            pos: &f.pos,
+            vel: &f.vel,
+            rho: &f.rho,
+            pres: &f.pres,
+            mass: &f.mass,
+            visc: &f.visc,
+            material: &f.material,
+        }
+    }
+
+    /// Pressures from densities (Tait).
+    fn update_pressure(&mut self) {
+        let eos = self.params.eos;
+        let rho0 = &self.params.rho0;
+        let FluidParticles {
+            rho,
+            pres,
+            material,
+            ..
+        } = &mut self.fluid;
+        pres.par_iter_mut()
+            .zip(rho.par_iter())
+            .zip(material.par_iter())
+            .with_min_len(4096)
+            .for_each(|((p, &r), &m)| *p = eos.pressure(r, rho0[m as usize]));
+    }
+
+    fn with_kernel<R>(&mut self, f: impl FnOnce(&mut Self, &dyn KernelDispatch<T, D>) -> R) -> R {
+        let h = self.params.h;
+        match self.params.kernel {
+            KernelKind::WendlandC2 => f(self, &Dispatch(WendlandC2::<T>::new(h, D))),
+            KernelKind::CubicSpline => f(self, &Dispatch(CubicSpline::<T>::new(h, D))),
+        }
+    }
+
+    /// Computes accelerations (and wall states) for the current state; called once by the
+    /// builder so the first kick has a^0, and usable after external changes to the state.
+    pub fn prime(&mut self) {
+        self.fluid_grid.rebuild(&self.fluid.pos);
+        self.update_pressure();
+        self.with_kernel(|s, k| {
+            if s.plan.dummy_walls() {
+                k.walls(s);
+            }
+            k.momentum(s);
+        });
+        self.next_dt = self.dt_limits().choose();
+    }
+
+    /// The three dt limits for the current velocities and accelerations.
+    pub fn dt_limits(&self) -> DtCandidates {
+        let (vmax2, amax2) = self
+            .fluid
+            .vel
+            .par_iter()
+            .zip(self.fluid.acc.par_iter())
+            .with_min_len(4096)
+            .map(|(v, a)| (v.norm_squared().to_f64(), a.norm_squared().to_f64()))
+            .reduce(|| (0.0, 0.0), |x, y| (x.0.max(y.0), x.1.max(y.1)));
+        let h = self.params.h;
+        let c0 = self.params.eos.c0.to_f64();
+        let [ccfl, cf, cv] = self.params.dt_coef;
+        let amax = amax2.sqrt();
+        DtCandidates {
+            cfl: ccfl * h / (c0 + vmax2.sqrt()),
+            force: if amax > 0.0 {
+                cf * (h / amax).sqrt()
+            } else {
+                f64::INFINITY
+            },
+            viscous: if self.params.nu_max > 0.0 {
+                cv * h * h / self.params.nu_max
+            } else {
+                f64::INFINITY
+            },
+        }
+    }
+
+    /// Advances one step, at most to `t_end`. Returns the dt taken, or the health error of the
+    /// resulting state (the state is then left as it is, for inspection).
+    pub fn step(&mut self, t_end: f64) -> Result<f64, Box<HealthError>> {
+        let (mut dt_f, mut limit) = self.next_dt;
+        if self.time + dt_f >= t_end {
+            dt_f = (t_end - self.time).max(0.0);
+            limit = DtLimit::End;
+        } else if self.time + 1.5 * dt_f > t_end {
+            // Split what is left into two even steps rather than leave a sliver.
+            dt_f = 0.5 * (t_end - self.time);
+            limit = DtLimit::End;
+        }
+        let dt = T::of(dt_f);
+        let half = T::of(0.5 * dt_f);
+
+        // Kick and drift.
+        {
+            let FluidParticles { pos, vel, acc, .. } = &mut self.fluid;
+            let grid = &self.fluid_grid;
+            pos.par_iter_mut()
+                .zip(vel.par_iter_mut())
+                .zip(acc.par_iter())
+                .with_min_len(4096)
+                .for_each(|((x, v), a)| {
+                    *v += a * half;
+                    *x += *v * dt;
+                    grid.wrap(x);
+                });
+        }
+        if self.params.reorder_every > 0 && self.steps.is_multiple_of(self.params.reorder_every) {
+            self.fluid_grid.rebuild(&self.fluid.pos);
+            let order = self.fluid_grid.order().to_vec();
+            self.fluid.permute(&order);
+        }
+        self.fluid_grid.rebuild(&self.fluid.pos);
+
+        // Density, pressure, walls, accelerations.
+        self.with_kernel(|s, k| k.continuity(s));
+        {
+            let FluidParticles { rho, drho, .. } = &mut self.fluid;
+            rho.par_iter_mut()
+                .zip(drho.par_iter())
+                .with_min_len(4096)
+                .for_each(|(r, d)| *r += *d * dt);
+        }
+        self.update_pressure();
+        self.with_kernel(|s, k| {
+            if s.plan.dummy_walls() {
+                k.walls(s);
+            }
+            k.momentum(s);
+        });
+
+        // Second kick.
+        {
+            let FluidParticles { vel, acc, .. } = &mut self.fluid;
+            vel.par_iter_mut()
+                .zip(acc.par_iter())
+                .with_min_len(4096)
+                .for_each(|(v, a)| *v += a * half);
+        }
+        self.time += dt_f;
+        self.steps += 1;
+        self.dt_stats.record(dt_f, limit);
+        self.health(dt_f, limit)?;
+        self.next_dt = self.dt_limits().choose();
+        Ok(dt_f)
+    }
+
+    fn health(&self, dt: f64, limit: DtLimit) -> Result<(), Box<HealthError>> {
+        let input = HealthInput {
+            pos: &self.fluid.pos,
+            vel: &self.fluid.vel,
+            rho: &self.fluid.rho,
+            material: &self.fluid.material,
+            rho0: &self.params.rho0,
+            min: self.params.domain_min,
+            max: self.params.domain_max,
+            band: self.params.density_band,
+        };
+        match health::check(&input) {
+            None => Ok(()),
+            Some((i, fault)) => Err(Box::new(HealthError {
+                fault,
+                particle: self.fluid.id[i],
+                position: self.fluid.pos[i].iter().map(|c| c.to_f64()).collect(),
+                velocity: self.fluid.vel[i].iter().map(|c| c.to_f64()).collect(),
+                time: self.time,
+                step: self.steps,
+                dt,
+                limit: format!("{limit:?}").to_lowercase(),
+            })),
+        }
+    }
+
+    /// Largest particle speed (m/s).
+    pub fn max_speed(&self) -> f64 {
+        self.fluid
+            .vel
+            .par_iter()
+            .map(|v| v.norm().to_f64())
+            .reduce(|| 0.0, f64::max)
+    }
+}
+
+/// Runs the passes with a concrete kernel; the model plan picks the monomorphised pass here,
+/// once per pass, never inside the loops.
+trait KernelDispatch<T: Real, const D: usize> {
+    fn continuity(&self, s: &mut Simulation<T, D>);
+    fn walls(&self, s: &mut Simulation<T, D>);
+    fn momentum(&self, s: &mut Simulation<T, D>);
+}
+
+struct Dispatch<K>(K);
+
+impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K> {
+    fn continuity(&self, s: &mut Simulation<T, D>) {
+        let k = &self.0;
+        let consts = ContinuityConsts {
+            diffusion: s.params.diffusion,
+            hydro: &s.params.hydro,
+            rho0: &s.params.rho0,
+            gravity: s.params.hydro_gravity,
+        };
+        // The output array is taken out of the store so the view can borrow the rest.
+        let mut drho = std::mem::take(&mut s.fluid.drho);
+        let out = &mut drho;
+        let fluid = s.fluid_view();
+        let walls = wall_view(&s.walls);
+        let (fg, wg) = (&s.fluid_grid, &s.wall_grid);
+        match (s.plan.density_diffusion, s.plan.dummy_walls()) {
+            (true, true) => {
+                continuity::run::<T, K, D, true, true>(k, &consts, fluid, fg, walls, wg, out)
+            }
+            (true, false) => {
+                continuity::run::<T, K, D, true, false>(k, &consts, fluid, fg, walls, wg, out)
+            }
+            (false, true) => {
+                continuity::run::<T, K, D, false, true>(k, &consts, fluid, fg, walls, wg, out)
+            }
+            (false, false) => {
+                continuity::run::<T, K, D, false, false>(k, &consts, fluid, fg, walls, wg, out)
+            }
+        }
+        s.fluid.drho = drho;
+    }
+
+    fn walls(&self, s: &mut Simulation<T, D>) {
+        let mut walls = std::mem::take(&mut s.walls);
+        let fluid = s.fluid_view();
+        dummy_walls::run(
+            &self.0,
+            &s.params.eos,
+            s.params.wall_rho0,
+            &s.params.gravity,
+            fluid,
+            &s.fluid_grid,
+            &mut walls,
+        );
+        s.walls = walls;
+    }
+
+    fn momentum(&self, s: &mut Simulation<T, D>) {
+        let k = &self.0;
+        let consts = MomentumConsts {
+            gravity: s.params.gravity,
+            eps2: T::of(0.01 * s.params.h * s.params.h),
+            alpha_c0_h: s.params.alpha_c0_h,
+            repulsion: s.params.repulsion,
+            r0: s.params.repulsion_range,
+        };
+        let mut acc = std::mem::take(&mut s.fluid.acc);
+        let out = &mut acc;
+        let fluid = s.fluid_view();
+        let walls = wall_view(&s.walls);
+        let (fg, wg) = (&s.fluid_grid, &s.wall_grid);
+        let p = &s.plan;
+        match (p.laminar_viscosity, p.artificial_viscosity, p.dummy_walls()) {
+            (true, true, true) => {
+                momentum::run::<T, K, D, true, true, true>(k, &consts, fluid, fg, walls, wg, out)
+            }
+            (true, true, false) => {
+                momentum::run::<T, K, D, true, true, false>(k, &consts, fluid, fg, walls, wg, out)
+            }
+            (true, false, true) => {
+                momentum::run::<T, K, D, true, false, true>(k, &consts, fluid, fg, walls, wg, out)
+            }
+            (true, false, false) => {
+                momentum::run::<T, K, D, true, false, false>(k, &consts, fluid, fg, walls, wg, out)
+            }
+            (false, true, true) => {
+                momentum::run::<T, K, D, false, true, true>(k, &consts, fluid, fg, walls, wg, out)
+            }
+            (false, true, false) => {
+                momentum::run::<T, K, D, false, true, false>(k, &consts, fluid, fg, walls, wg, out)
+            }
+            (false, false, true) => {
+                momentum::run::<T, K, D, false, false, true>(k, &consts, fluid, fg, walls, wg, out)
+            }
+            (false, false, false) => {
+                momentum::run::<T, K, D, false, false, false>(k, &consts, fluid, fg, walls, wg, out)
+            }
+        }
+        s.fluid.acc = acc;
+    }
+}
+
+fn wall_view<T: Real, const D: usize>(w: &WallParticles<T, D>) -> WallView<'_, T, D> {
+    WallView {
+        pos: &w.pos,
+        vel: &w.vel,
+        mass: &w.mass,
+        pres: &w.pres,
+        rho: &w.rho,
+        vel_visc: &w.vel_visc,
+    }
+}
