@@ -1,0 +1,5 @@
+//! Output writers, one file per format. Every file is written atomically.
+
+pub mod atomic;
+pub mod pvd;
+pub mod vtk;

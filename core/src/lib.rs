@@ -1,0 +1,29 @@
+//! slidewave-core: multiphase weakly-compressible SPH for submarine landslides and the waves
+//! they raise, generic over the scalar (`f32`, `f64`) and the dimension (2, 3).
+//!
+//! Data flow: a [`scene::Scene`] (plain data, SI units, f64) is turned by
+//! [`build::build`] into a [`sim::Simulation`], which [`runner::run`] advances while writing
+//! VTK snapshots and `run.json`.
+
+pub mod build;
+pub mod cases;
+pub mod eos;
+pub mod geometry;
+pub mod grid;
+pub mod health;
+pub mod io;
+pub mod kernel;
+pub mod output;
+pub mod particles;
+pub mod physics;
+pub mod plan;
+pub mod real;
+pub mod runner;
+pub mod scene;
+pub mod sim;
+pub mod timestep;
+
+pub use build::{BuildError, build};
+pub use real::Real;
+pub use scene::Scene;
+pub use sim::Simulation;

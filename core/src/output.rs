@@ -1,0 +1,92 @@
+//! Snapshots of a simulation as VTK point data.
+
+use crate::io::vtk::{FieldValues, PointField, write_vtu};
+use crate::real::{Real, Vector};
+use crate::sim::Simulation;
+use std::io;
+use std::path::Path;
+
+/// Values of `T` as a VTK array of the same precision.
+fn values<T: Real>(it: impl Iterator<Item = T>) -> FieldValues {
+    if T::NAME == "f32" {
+        FieldValues::F32(it.map(|x| x.to_f32()).collect())
+    } else {
+        FieldValues::F64(it.map(|x| x.to_f64()).collect())
+    }
+}
+
+/// 3-component flattening of D-vectors (z = 0 in 2D).
+fn vec3<T: Real, const D: usize>(v: &[Vector<T, D>]) -> FieldValues {
+    values(
+        v.iter()
+            .flat_map(|p| (0..3).map(move |d| if d < D { p[d] } else { T::zero() })),
+    )
+}
+
+/// Writes the fluid particles: velocity (m/s), pressure (Pa), density (kg/m3), material id,
+/// particle id, dynamic viscosity (Pa s) and acceleration (m/s2).
+pub fn write_fluid_snapshot<T: Real, const D: usize>(
+    sim: &Simulation<T, D>,
+    path: &Path,
+) -> io::Result<()> {
+    let f = &sim.fluid;
+    let fields = vec![
+        PointField {
+            name: "velocity".into(),
+            components: 3,
+            values: vec3(&f.vel),
+        },
+        PointField {
+            name: "pressure".into(),
+            components: 1,
+            values: values(f.pres.iter().copied()),
+        },
+        PointField {
+            name: "density".into(),
+            components: 1,
+            values: values(f.rho.iter().copied()),
+        },
+        PointField {
+            name: "material".into(),
+            components: 1,
+            values: FieldValues::I32(f.material.iter().map(|&m| m as i32).collect()),
+        },
+        PointField {
+            name: "id".into(),
+            components: 1,
+            values: FieldValues::I32(f.id.iter().map(|&i| i as i32).collect()),
+        },
+        PointField {
+            name: "viscosity".into(),
+            components: 1,
+            values: values(f.visc.iter().copied()),
+        },
+        PointField {
+            name: "acceleration".into(),
+            components: 3,
+            values: vec3(&f.acc),
+        },
+    ];
+    write_vtu(path, vec3(&f.pos), fields)
+}
+
+/// Writes the wall particles: pressure (Pa, extrapolated for dummy walls) and wall velocity.
+pub fn write_wall_snapshot<T: Real, const D: usize>(
+    sim: &Simulation<T, D>,
+    path: &Path,
+) -> io::Result<()> {
+    let w = &sim.walls;
+    let fields = vec![
+        PointField {
+            name: "velocity".into(),
+            components: 3,
+            values: vec3(&w.vel),
+        },
+        PointField {
+            name: "pressure".into(),
+            components: 1,
+            values: values(w.pres.iter().copied()),
+        },
+    ];
+    write_vtu(path, vec3(&w.pos), fields)
+}

@@ -1,0 +1,294 @@
+//! Runs a simulation to its end time on a thread pool of its own, writing VTK snapshots, the
+//! `.pvd` collection and `run.json`, and reporting progress through a callback.
+
+use crate::health::HealthError;
+use crate::io::atomic::write_string_atomic;
+use crate::io::pvd::PvdCollection;
+use crate::output::{write_fluid_snapshot, write_wall_snapshot};
+use crate::plan::ModelPlan;
+use crate::real::Real;
+use crate::sim::Simulation;
+use crate::timestep::DtStats;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use thiserror::Error;
+
+/// How to run.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// End time (s).
+    pub until: f64,
+    /// Output directory; None writes nothing.
+    pub out_dir: Option<PathBuf>,
+    /// Worker threads (results do not depend on it).
+    pub threads: usize,
+    /// Snapshot interval (s); None writes the first and the last state only.
+    pub vtk_every: Option<f64>,
+}
+
+/// Progress after a step.
+#[derive(Clone, Debug)]
+pub struct Progress {
+    /// Simulated time (s).
+    pub time: f64,
+    /// End time (s).
+    pub until: f64,
+    /// Steps so far.
+    pub steps: u64,
+    /// Wall-clock seconds so far.
+    pub elapsed: f64,
+    /// Particle-steps per second so far.
+    pub particle_steps_per_second: f64,
+}
+
+/// Counts of dt limits and extremes, as written to run.json.
+#[derive(Clone, Debug, Serialize)]
+pub struct DtReport {
+    /// Per-limit counts and extremes.
+    #[serde(flatten)]
+    pub stats: DtStats,
+    /// Mean dt (s).
+    pub mean: f64,
+    /// The limit that governed most steps.
+    pub governing: String,
+}
+
+/// The content of run.json.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunReport {
+    /// Scene name.
+    pub scene: String,
+    /// slidewave-core version.
+    pub version: String,
+    /// "f32" or "f64".
+    pub precision: String,
+    /// 2 or 3.
+    pub dimension: usize,
+    /// Worker threads.
+    pub threads: usize,
+    /// Fluid particles.
+    pub fluid_particles: usize,
+    /// Wall particles.
+    pub wall_particles: usize,
+    /// All particles (fluid + wall), the count used for particle-steps.
+    pub particles: usize,
+    /// Steps taken.
+    pub steps: u64,
+    /// Simulated time reached (s).
+    pub simulated_time: f64,
+    /// Wall-clock time of the step loop (s), output included.
+    pub wall_seconds: f64,
+    /// particles x steps / wall_seconds.
+    pub particle_steps_per_second: f64,
+    /// Particle spacing (m).
+    pub spacing: f64,
+    /// Smoothing length (m).
+    pub smoothing_length: f64,
+    /// Numerical sound speed (m/s).
+    pub sound_speed: f64,
+    /// dt statistics.
+    pub dt: DtReport,
+    /// Model plan.
+    pub plan: ModelPlan,
+    /// Snapshots written.
+    pub snapshots: usize,
+    /// "completed" or the failure message.
+    pub status: String,
+}
+
+/// Why a run stopped early.
+#[derive(Debug, Error)]
+pub enum RunError {
+    /// Writing output failed.
+    #[error("output error: {0}")]
+    Io(#[from] std::io::Error),
+    /// The thread pool could not be created.
+    #[error("could not start {threads} worker threads: {message}")]
+    Threads {
+        /// Requested threads.
+        threads: usize,
+        /// The pool's error.
+        message: String,
+    },
+    /// A health check failed; the report (also on disk) says how far the run got.
+    #[error("{error}")]
+    Health {
+        /// What failed.
+        error: Box<HealthError>,
+        /// The report up to the failure.
+        report: Box<RunReport>,
+    },
+}
+
+fn report<T: Real, const D: usize>(
+    sim: &Simulation<T, D>,
+    threads: usize,
+    wall: f64,
+    snapshots: usize,
+    status: String,
+) -> RunReport {
+    let particles = sim.particle_count();
+    let n = sim.steps.max(1) as f64;
+    RunReport {
+        scene: sim.name.clone(),
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        precision: T::NAME.to_string(),
+        dimension: D,
+        threads,
+        fluid_particles: sim.fluid.len(),
+        wall_particles: sim.walls.len(),
+        particles,
+        steps: sim.steps,
+        simulated_time: sim.time,
+        wall_seconds: wall,
+        particle_steps_per_second: if wall > 0.0 {
+            particles as f64 * sim.steps as f64 / wall
+        } else {
+            0.0
+        },
+        spacing: sim.params.dp,
+        smoothing_length: sim.params.h,
+        sound_speed: sim.params.eos.c0.to_f64(),
+        dt: DtReport {
+            stats: sim.dt_stats.clone(),
+            mean: sim.dt_stats.sum / n,
+            governing: format!("{:?}", sim.dt_stats.governing()).to_lowercase(),
+        },
+        plan: sim.plan.clone(),
+        snapshots,
+        status,
+    }
+}
+
+/// File-name-safe form of a scene name.
+pub fn file_stem(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.is_empty() { "run".into() } else { s }
+}
+
+struct Snapshots {
+    dir: PathBuf,
+    stem: String,
+    pvd: PvdCollection,
+    count: usize,
+}
+
+impl Snapshots {
+    fn new(dir: &Path, stem: &str) -> Self {
+        Snapshots {
+            dir: dir.to_path_buf(),
+            stem: stem.to_string(),
+            pvd: PvdCollection::new(&dir.join(format!("{stem}.pvd"))),
+            count: 0,
+        }
+    }
+
+    fn write<T: Real, const D: usize>(&mut self, sim: &Simulation<T, D>) -> std::io::Result<()> {
+        let file = format!("{}_{:05}.vtu", self.stem, self.count);
+        write_fluid_snapshot(sim, &self.dir.join(&file))?;
+        self.pvd.push(sim.time, &file)?;
+        self.count += 1;
+        Ok(())
+    }
+}
+
+/// Runs `sim` to `opts.until`. `progress` is called after every step (keep it cheap).
+pub fn run<T: Real, const D: usize>(
+    sim: &mut Simulation<T, D>,
+    opts: &RunOptions,
+    progress: &mut (dyn FnMut(&Progress) + Send),
+) -> Result<RunReport, RunError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.threads.max(1))
+        .build()
+        .map_err(|e| RunError::Threads {
+            threads: opts.threads,
+            message: e.to_string(),
+        })?;
+    pool.install(|| run_in_pool(sim, opts, progress))
+}
+
+fn run_in_pool<T: Real, const D: usize>(
+    sim: &mut Simulation<T, D>,
+    opts: &RunOptions,
+    progress: &mut (dyn FnMut(&Progress) + Send),
+) -> Result<RunReport, RunError> {
+    let threads = rayon::current_num_threads();
+    let start = Instant::now();
+    let stem = file_stem(&sim.name);
+    let mut snaps = match &opts.out_dir {
+        Some(dir) => {
+            std::fs::create_dir_all(dir)?;
+            write_wall_snapshot(sim, &dir.join(format!("{stem}_walls.vtu")))?;
+            let mut s = Snapshots::new(dir, &stem);
+            s.write(sim)?;
+            Some(s)
+        }
+        None => None,
+    };
+    let every = opts.vtk_every.unwrap_or(f64::INFINITY);
+    let mut next_out = sim.time + every;
+    let particles = sim.particle_count() as f64;
+    let steps0 = sim.steps;
+    while sim.time < opts.until {
+        if let Err(error) = sim.step(opts.until) {
+            let wall = start.elapsed().as_secs_f64();
+            let count = snaps.as_ref().map_or(0, |s| s.count);
+            let rep = report(sim, threads, wall, count, format!("failed: {error}"));
+            if let Some(dir) = &opts.out_dir {
+                write_string_atomic(&dir.join("run.json"), &to_json(&rep))?;
+            }
+            return Err(RunError::Health {
+                error,
+                report: Box::new(rep),
+            });
+        }
+        if let Some(s) = snaps.as_mut()
+            && sim.time + 1e-12 >= next_out
+        {
+            s.write(sim)?;
+            while next_out <= sim.time + 1e-12 {
+                next_out += every;
+            }
+        }
+        let elapsed = start.elapsed().as_secs_f64();
+        progress(&Progress {
+            time: sim.time,
+            until: opts.until,
+            steps: sim.steps,
+            elapsed,
+            particle_steps_per_second: if elapsed > 0.0 {
+                particles * (sim.steps - steps0) as f64 / elapsed
+            } else {
+                0.0
+            },
+        });
+    }
+    if let Some(s) = snaps.as_mut()
+        && s.pvd.entries().last().is_none_or(|(t, _)| *t < sim.time)
+    {
+        s.write(sim)?;
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let count = snaps.as_ref().map_or(0, |s| s.count);
+    let rep = report(sim, threads, wall, count, "completed".into());
+    if let Some(dir) = &opts.out_dir {
+        write_string_atomic(&dir.join("run.json"), &to_json(&rep))?;
+    }
+    Ok(rep)
+}
+
+/// Pretty JSON of a report.
+pub fn to_json(rep: &RunReport) -> String {
+    serde_json::to_string_pretty(rep).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+}
