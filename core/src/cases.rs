@@ -1,0 +1,212 @@
+//! Standard scenes built in code: the benchmark dam break (DESIGN section 8), the Martin &
+//! Moyce column, a hydrostatic tank, start-up plane Poiseuille flow and a 3D dam break. Tests,
+//! benchmarks and the command line's examples use these; scenario files describe the same.
+
+use crate::scene::{
+    Aabb, FluidMaterial, FluidRegion, Numerics, OutputSettings, RegionShape, Scene, Wall,
+};
+
+/// Water at 20 C: 1000 kg/m3, 1.0e-3 Pa s unless a case says otherwise.
+pub fn water(viscosity: f64) -> FluidMaterial {
+    FluidMaterial {
+        name: "water".into(),
+        density: 1000.0,
+        viscosity,
+    }
+}
+
+/// Solid boxes around the inner box `[0, size]` on every side except the top (last axis),
+/// `thick` deep, reaching `top` above the floor.
+pub fn open_tank(size: &[f64], top: f64, thick: f64) -> Vec<Wall> {
+    let dim = size.len();
+    let mut walls = Vec::new();
+    let mut lo = vec![-thick; dim];
+    let mut hi: Vec<f64> = size.iter().map(|s| s + thick).collect();
+    hi[dim - 1] = 0.0;
+    walls.push(Wall::Box(Aabb::new(&lo, &hi))); // floor
+    for d in 0..dim - 1 {
+        for side in [0, 1] {
+            lo = vec![-thick; dim];
+            hi = size.iter().map(|s| s + thick).collect();
+            hi[dim - 1] = top;
+            if side == 0 {
+                hi[d] = 0.0;
+            } else {
+                lo[d] = size[d];
+            }
+            walls.push(Wall::Box(Aabb::new(&lo, &hi)));
+        }
+    }
+    walls
+}
+
+/// 2D dam break: a water column `width` x `height` against the left wall of an open tank
+/// `tank_w` x `tank_h`. With width 1, height 2, tank 4 x 3 this is the standard benchmark
+/// (DESIGN section 8); the column is Martin & Moyce's n^2 = 2 geometry.
+pub fn dam_break_2d(
+    spacing: f64,
+    width: f64,
+    height: f64,
+    tank_w: f64,
+    tank_h: f64,
+    duration: f64,
+) -> Scene {
+    let thick = 4.0 * spacing;
+    Scene {
+        name: "dam-break-2d".into(),
+        dimension: 2,
+        spacing,
+        duration,
+        gravity: vec![0.0, -9.81],
+        domain: Aabb::new(&[0.0, 0.0], &[tank_w, tank_h]),
+        periodic: vec![false, false],
+        fluids: vec![water(1.0e-3)],
+        regions: vec![FluidRegion {
+            material: 0,
+            shape: RegionShape::Box(Aabb::new(&[0.0, 0.0], &[width, height])),
+        }],
+        walls: open_tank(&[tank_w, tank_h], tank_h, thick),
+        numerics: Numerics::default(),
+        output: OutputSettings::default(),
+    }
+}
+
+/// The benchmark dam break of DESIGN section 8 at a given spacing, run to 0.2 s.
+pub fn benchmark_dam_break(spacing: f64) -> Scene {
+    let mut s = dam_break_2d(spacing, 1.0, 2.0, 4.0, 3.0, 0.2);
+    s.name = format!("dam-break-bench-dp{spacing}");
+    s
+}
+
+/// 3D dam break: column `[0, 0.4] x [0, 0.4] x [0, 0.8]` m in an open tank 1.6 x 0.4 x 1.0 m.
+pub fn dam_break_3d(spacing: f64, duration: f64) -> Scene {
+    let size = [1.6, 0.4, 1.0];
+    Scene {
+        name: "dam-break-3d".into(),
+        dimension: 3,
+        spacing,
+        duration,
+        gravity: vec![0.0, 0.0, -9.81],
+        domain: Aabb::new(&[0.0, 0.0, 0.0], &size),
+        periodic: vec![false; 3],
+        fluids: vec![water(1.0e-3)],
+        regions: vec![FluidRegion {
+            material: 0,
+            shape: RegionShape::Box(Aabb::new(&[0.0, 0.0, 0.0], &[0.4, 0.4, 0.8])),
+        }],
+        walls: open_tank(&size, size[2], 4.0 * spacing),
+        numerics: Numerics::default(),
+        output: OutputSettings::default(),
+    }
+}
+
+/// Still water of depth `depth` in a tank `width` wide (2D) or `width` x `width` (3D).
+pub fn hydrostatic_tank(
+    dimension: usize,
+    spacing: f64,
+    width: f64,
+    depth: f64,
+    duration: f64,
+) -> Scene {
+    let mut size = vec![width; dimension];
+    size[dimension - 1] = 2.0 * depth;
+    let mut g = vec![0.0; dimension];
+    g[dimension - 1] = -9.81;
+    Scene {
+        name: format!("hydrostatic-{dimension}d"),
+        dimension,
+        spacing,
+        duration,
+        gravity: g,
+        domain: Aabb::new(&vec![0.0; dimension], &size),
+        periodic: vec![false; dimension],
+        fluids: vec![water(1.0e-3)],
+        regions: vec![FluidRegion {
+            material: 0,
+            shape: RegionShape::BelowLevel(depth),
+        }],
+        walls: open_tank(&size, size[dimension - 1], 4.0 * spacing),
+        numerics: Numerics::default(),
+        output: OutputSettings::default(),
+    }
+}
+
+/// Parameters of the start-up plane Poiseuille case of Morris, Fox & Zhu (1997).
+#[derive(Clone, Copy, Debug)]
+pub struct Poiseuille {
+    /// Channel width L (m).
+    pub width: f64,
+    /// Kinematic viscosity nu (m2/s).
+    pub nu: f64,
+    /// Driving body force F (m/s2).
+    pub force: f64,
+    /// Density (kg/m3).
+    pub rho: f64,
+}
+
+impl Poiseuille {
+    /// Morris et al. 1997: L = 1 mm, nu = 1e-6 m2/s, F = 2e-4 m/s2, rho = 1000 kg/m3.
+    pub const MORRIS: Poiseuille = Poiseuille {
+        width: 1e-3,
+        nu: 1e-6,
+        force: 2e-4,
+        rho: 1000.0,
+    };
+
+    /// Series solution of ANALYTICAL.md section 2 at height y and time t, `terms` odd modes.
+    pub fn velocity(&self, y: f64, t: f64, terms: usize) -> f64 {
+        let (l, nu, f) = (self.width, self.nu, self.force);
+        let pi = std::f64::consts::PI;
+        let mut u = f * y * (l - y) / (2.0 * nu);
+        for n in 0..terms {
+            let k = (2 * n + 1) as f64;
+            u -= 4.0 * f * l * l / (nu * pi.powi(3) * k.powi(3))
+                * (k * pi * y / l).sin()
+                * (-k * k * pi * pi * nu * t / (l * l)).exp();
+        }
+        u
+    }
+
+    /// Peak steady velocity F L^2 / (8 nu) (m/s).
+    pub fn peak(&self) -> f64 {
+        self.force * self.width * self.width / (8.0 * self.nu)
+    }
+
+    /// The scene: periodic in x over `cells_x` spacings, `across` particles across the channel.
+    pub fn scene(&self, across: usize, cells_x: usize, duration: f64) -> Scene {
+        let dp = self.width / across as f64;
+        let lx = cells_x as f64 * dp;
+        let thick = 4.0 * dp;
+        Scene {
+            name: "poiseuille-2d".into(),
+            dimension: 2,
+            spacing: dp,
+            duration,
+            gravity: vec![self.force, 0.0],
+            domain: Aabb::new(&[0.0, 0.0], &[lx, self.width]),
+            periodic: vec![true, false],
+            fluids: vec![FluidMaterial {
+                name: "fluid".into(),
+                density: self.rho,
+                viscosity: self.nu * self.rho,
+            }],
+            regions: vec![FluidRegion {
+                material: 0,
+                shape: RegionShape::BelowLevel(self.width),
+            }],
+            walls: vec![
+                Wall::Box(Aabb::new(&[-lx, -thick], &[2.0 * lx, 0.0])),
+                Wall::Box(Aabb::new(
+                    &[-lx, self.width],
+                    &[2.0 * lx, self.width + thick],
+                )),
+            ],
+            numerics: Numerics {
+                max_speed: Some(self.peak()),
+                artificial_viscosity: 0.0,
+                ..Numerics::default()
+            },
+            output: OutputSettings::default(),
+        }
+    }
+}
