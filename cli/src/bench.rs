@@ -1,0 +1,83 @@
+//! `slidewave bench`: particle-steps per second on the standard 2D dam break (DESIGN
+//! section 8), counting fluid and wall particles, with the front position at the end time.
+
+use crate::Precision;
+use crate::solve::{SolveError, solve};
+use slidewave_core::cases::benchmark_dam_break;
+use slidewave_core::runner::RunOptions;
+use std::path::Path;
+use std::process::ExitCode;
+
+/// Runs the grid of spacings x precisions x threads and prints a table.
+pub fn run(
+    spacings: &[f64],
+    precisions: &[Precision],
+    threads: &[usize],
+    until: f64,
+    csv: Option<&Path>,
+) -> ExitCode {
+    let header = "spacing_m,precision,threads,fluid_particles,wall_particles,steps,wall_s,particle_steps_per_s,front_m";
+    let mut rows = vec![header.to_string()];
+    println!(
+        "| dp (m) | precision | threads | particles (fluid + wall) | steps | wall s | particle-steps/s | front at {until} s (m) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    for &dp in spacings {
+        let mut scene = benchmark_dam_break(dp);
+        scene.duration = until;
+        for &p in precisions {
+            for &t in threads {
+                let opts = RunOptions {
+                    until,
+                    out_dir: None,
+                    threads: t,
+                    vtk_every: None,
+                };
+                match solve(&scene, p, &opts, &mut |_| {}, &mut |_| {}) {
+                    Ok(o) => {
+                        let r = &o.report;
+                        println!(
+                            "| {dp} | {} | {} | {} + {} | {} | {:.2} | {:.3e} | {:.3} |",
+                            r.precision,
+                            r.threads,
+                            r.fluid_particles,
+                            r.wall_particles,
+                            r.steps,
+                            r.wall_seconds,
+                            r.particle_steps_per_second,
+                            o.front
+                        );
+                        rows.push(format!(
+                            "{dp},{},{},{},{},{},{:.4},{:.6e},{:.5}",
+                            r.precision,
+                            r.threads,
+                            r.fluid_particles,
+                            r.wall_particles,
+                            r.steps,
+                            r.wall_seconds,
+                            r.particle_steps_per_second,
+                            o.front
+                        ));
+                    }
+                    Err(SolveError::Build(e)) => {
+                        eprintln!("error: {e}");
+                        return ExitCode::from(2);
+                    }
+                    Err(SolveError::Run(e)) => {
+                        eprintln!("error: benchmark run failed: {e}");
+                        return ExitCode::from(1);
+                    }
+                }
+            }
+        }
+    }
+    if let Some(path) = csv {
+        let mut text = rows.join("\n");
+        text.push('\n');
+        if let Err(e) = slidewave_core::io::atomic::write_string_atomic(path, &text) {
+            eprintln!("error: cannot write {}: {e}", path.display());
+            return ExitCode::from(1);
+        }
+    }
+    ExitCode::SUCCESS
+}

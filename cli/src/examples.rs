@@ -1,0 +1,98 @@
+//! `slidewave example NAME`: the bundled cases, built in code, run with output.
+
+use crate::Precision;
+use crate::solve::{SolveError, progress_printer, solve};
+use clap::ValueEnum;
+use slidewave_core::cases;
+use slidewave_core::runner::{RunError, RunOptions};
+use std::path::Path;
+use std::process::ExitCode;
+
+/// The bundled cases.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Example {
+    /// Standard benchmark dam break: 1 m x 2 m column in a 4 m x 3 m tank, 0.02 m, 1.0 s.
+    DamBreak2d,
+    /// 3D dam break: 0.4 x 0.4 x 0.8 m column in a 1.6 x 0.4 x 1.0 m tank, 0.04 m, 0.6 s.
+    DamBreak3d,
+    /// Still water 0.5 m deep in a 1 m tank, 0.02 m, 2 s: must stay at rest.
+    Hydrostatic2d,
+    /// Start-up plane Poiseuille flow of Morris et al. (1997), 40 particles across, 1 s.
+    Poiseuille,
+}
+
+/// Runs a bundled case. Exit code 0 on success, 1 if the run failed, 2 on bad input.
+pub fn run(
+    which: Example,
+    out: &Path,
+    precision: Precision,
+    threads: usize,
+    spacing: Option<f64>,
+    until: Option<f64>,
+    quiet: bool,
+) -> ExitCode {
+    let mut scene = match which {
+        Example::DamBreak2d => {
+            cases::dam_break_2d(spacing.unwrap_or(0.02), 1.0, 2.0, 4.0, 3.0, 1.0)
+        }
+        Example::DamBreak3d => cases::dam_break_3d(spacing.unwrap_or(0.04), 0.6),
+        Example::Hydrostatic2d => {
+            cases::hydrostatic_tank(2, spacing.unwrap_or(0.02), 1.0, 0.5, 2.0)
+        }
+        Example::Poiseuille => {
+            let across = spacing.map_or(40, |dp| (1e-3 / dp).round().max(4.0) as usize);
+            cases::Poiseuille::MORRIS.scene(across, 16, 1.0)
+        }
+    };
+    if let Some(t) = until {
+        scene.duration = t;
+    }
+    let vtk_every = Some(scene.duration / 50.0);
+    let opts = RunOptions {
+        until: scene.duration,
+        out_dir: Some(out.to_path_buf()),
+        threads,
+        vtk_every,
+    };
+    let mut on_build = |s: &str| {
+        if !quiet {
+            eprintln!("{s}");
+        }
+    };
+    let mut printer = progress_printer(2.0);
+    let mut silent = |_: &slidewave_core::runner::Progress| {};
+    let progress: &mut (dyn FnMut(&slidewave_core::runner::Progress) + Send) =
+        if quiet { &mut silent } else { &mut printer };
+    match solve(&scene, precision, &opts, &mut on_build, progress) {
+        Ok(o) => {
+            let r = &o.report;
+            println!(
+                "done: {} steps to t = {:.4} s in {:.2} s ({:.3e} particle-steps/s, {} threads); dt mostly by the {} limit",
+                r.steps,
+                r.simulated_time,
+                r.wall_seconds,
+                r.particle_steps_per_second,
+                r.threads,
+                r.dt.governing
+            );
+            println!("output: {}", out.display());
+            ExitCode::SUCCESS
+        }
+        Err(SolveError::Build(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+        Err(SolveError::Run(RunError::Health { error, .. })) => {
+            eprintln!("error: the run stopped: {error}");
+            eprintln!(
+                "the snapshots written before the failure and run.json are in {}",
+                out.display()
+            );
+            ExitCode::from(1)
+        }
+        Err(SolveError::Run(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}

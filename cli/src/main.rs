@@ -1,0 +1,105 @@
+//! The `slidewave` command line. Dispatches once, at the top, to one of the four
+//! monomorphised solvers (f32 | f64) x (2D | 3D); everything below is generic.
+
+mod bench;
+mod examples;
+mod solve;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Floating-point precision of the solver.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Precision {
+    /// Single precision: faster, less memory; its error against f64 is reported by `compare`.
+    F32,
+    /// Double precision (default).
+    F64,
+}
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "slidewave",
+    version,
+    about = "Weakly-compressible SPH for submarine landslides and the waves they raise",
+    after_help = "Examples:\n  slidewave example dam-break-2d --out out/dam-break\n  slidewave example hydrostatic-2d --precision f32 --until 1.0\n  slidewave bench --spacings 0.02,0.01 --threads 1,2"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run one of the bundled cases and write VTK, .pvd and run.json to --out.
+    Example {
+        /// Which case.
+        name: examples::Example,
+        /// Output directory (created if missing).
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Solver precision.
+        #[arg(long, value_enum, default_value_t = Precision::F64)]
+        precision: Precision,
+        /// Worker threads (results are identical for any count).
+        #[arg(long, default_value_t = default_threads())]
+        threads: usize,
+        /// Particle spacing in m (overrides the case's).
+        #[arg(long)]
+        spacing: Option<f64>,
+        /// End time in s (overrides the case's duration).
+        #[arg(long)]
+        until: Option<f64>,
+        /// No progress lines.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Benchmark: the standard 2D dam break (DESIGN section 8) at several spacings,
+    /// precisions and thread counts; prints particle-steps per second and the front at 0.2 s.
+    Bench {
+        /// Particle spacings in m.
+        #[arg(long, value_delimiter = ',', default_value = "0.02,0.01")]
+        spacings: Vec<f64>,
+        /// Precisions.
+        #[arg(long, value_enum, value_delimiter = ',', default_value = "f32,f64")]
+        precisions: Vec<Precision>,
+        /// Thread counts.
+        #[arg(long, value_delimiter = ',', default_value = "1,2")]
+        threads: Vec<usize>,
+        /// Simulated time in s.
+        #[arg(long, default_value_t = 0.2)]
+        until: f64,
+        /// Also write the table as CSV to this file.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+    },
+}
+
+fn default_threads() -> usize {
+    std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Example {
+            name,
+            out,
+            precision,
+            threads,
+            spacing,
+            until,
+            quiet,
+        } => examples::run(name, &out, precision, threads, spacing, until, quiet),
+        Command::Bench {
+            spacings,
+            precisions,
+            threads,
+            until,
+            csv,
+        } => bench::run(&spacings, &precisions, &threads, until, csv.as_deref()),
+    }
+}

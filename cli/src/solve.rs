@@ -1,0 +1,95 @@
+//! The one place where precision and dimension become types.
+
+use crate::Precision;
+use slidewave_core::runner::{Progress, RunError, RunOptions, RunReport, run};
+use slidewave_core::{BuildError, Real, Scene, Simulation, build};
+
+/// What a finished (or failed) run hands back besides its report.
+pub struct Outcome {
+    /// The run report (also in run.json when there is an output directory).
+    pub report: RunReport,
+    /// Front position: largest x of any fluid particle plus dp/2 (m).
+    pub front: f64,
+}
+
+/// Why a solve did not complete.
+pub enum SolveError {
+    /// The scene could not be built (bad input).
+    Build(BuildError),
+    /// The run stopped (health check or I/O).
+    Run(RunError),
+}
+
+fn front<T: Real, const D: usize>(sim: &Simulation<T, D>) -> f64 {
+    sim.fluid
+        .pos
+        .iter()
+        .map(|p| p[0].to_f64())
+        .fold(f64::NEG_INFINITY, f64::max)
+        + 0.5 * sim.params.dp
+}
+
+fn solve_typed<T: Real, const D: usize>(
+    scene: &Scene,
+    opts: &RunOptions,
+    on_build: &mut dyn FnMut(&str),
+    progress: &mut (dyn FnMut(&Progress) + Send),
+) -> Result<Outcome, SolveError> {
+    let mut sim = build::<T, D>(scene).map_err(SolveError::Build)?;
+    on_build(&format!(
+        "{}: {} fluid + {} wall particles, {}D {}, dp = {} m, h = {:.4} m, c0 = {:.2} m/s\n{}",
+        scene.name,
+        sim.fluid.len(),
+        sim.walls.len(),
+        D,
+        T::NAME,
+        sim.params.dp,
+        sim.params.h,
+        sim.params.eos.c0.to_f64(),
+        sim.plan
+    ));
+    let report = run(&mut sim, opts, progress).map_err(SolveError::Run)?;
+    Ok(Outcome {
+        report,
+        front: front(&sim),
+    })
+}
+
+/// Builds and runs `scene` with the solver of the given precision and the scene's dimension.
+pub fn solve(
+    scene: &Scene,
+    precision: Precision,
+    opts: &RunOptions,
+    on_build: &mut dyn FnMut(&str),
+    progress: &mut (dyn FnMut(&Progress) + Send),
+) -> Result<Outcome, SolveError> {
+    match (precision, scene.dimension) {
+        (Precision::F32, 2) => solve_typed::<f32, 2>(scene, opts, on_build, progress),
+        (Precision::F64, 2) => solve_typed::<f64, 2>(scene, opts, on_build, progress),
+        (Precision::F32, 3) => solve_typed::<f32, 3>(scene, opts, on_build, progress),
+        (Precision::F64, 3) => solve_typed::<f64, 3>(scene, opts, on_build, progress),
+        (_, d) => Err(SolveError::Build(BuildError::Scene(
+            slidewave_core::scene::SceneError::Dimension(d),
+        ))),
+    }
+}
+
+/// A progress printer: one line on stderr every `every` seconds of wall time.
+pub fn progress_printer(every: f64) -> impl FnMut(&Progress) + Send {
+    let mut next = every;
+    move |p: &Progress| {
+        if p.elapsed >= next || p.time >= p.until {
+            next = p.elapsed + every;
+            let frac = (p.time / p.until).clamp(0.0, 1.0);
+            let eta = if frac > 0.0 {
+                p.elapsed * (1.0 - frac) / frac
+            } else {
+                0.0
+            };
+            eprintln!(
+                "  t = {:.4} / {:.4} s  step {}  {:.3e} particle-steps/s  elapsed {:.1} s  ETA {:.1} s",
+                p.time, p.until, p.steps, p.particle_steps_per_second, p.elapsed, eta
+            );
+        }
+    }
+}
