@@ -1,0 +1,68 @@
+//! Shared helpers of slidewave's end-to-end and validation tests.
+
+use slidewave_core::Real;
+use slidewave_core::runner::{RunOptions, RunReport, run};
+use slidewave_core::sim::Simulation;
+use std::path::PathBuf;
+
+/// Path of a file in `tests/data`.
+pub fn data_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("data")
+        .join(name)
+}
+
+/// One (T, Z) point of Martin & Moyce's surge front (T = t sqrt(2g/a), Z = x/a).
+#[derive(Clone, Copy, Debug)]
+pub struct FrontPoint {
+    /// Non-dimensional time.
+    pub t: f64,
+    /// Non-dimensional front position.
+    pub z: f64,
+}
+
+/// Reads `martin_moyce_1952_surge_front__pysph.csv` (both column widths).
+pub fn martin_moyce() -> Vec<FrontPoint> {
+    let text = std::fs::read_to_string(data_path("martin_moyce_1952_surge_front__pysph.csv"))
+        .expect("tests/data/martin_moyce_1952_surge_front__pysph.csv is part of the repository");
+    text.lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            FrontPoint {
+                t: c[2].trim().parse().expect("numeric T"),
+                z: c[3].trim().parse().expect("numeric Z"),
+            }
+        })
+        .collect()
+}
+
+/// Front position: the largest x of any fluid particle plus half a spacing (the particle's
+/// extent), so that the initial front of a column of width a is exactly a.
+pub fn front<T: Real, const D: usize>(sim: &Simulation<T, D>) -> f64 {
+    sim.fluid
+        .pos
+        .iter()
+        .map(|p| p[0].to_f64())
+        .fold(f64::NEG_INFINITY, f64::max)
+        + 0.5 * sim.params.dp
+}
+
+/// Runs to `until` on `threads` threads without output.
+pub fn advance<T: Real, const D: usize>(
+    sim: &mut Simulation<T, D>,
+    until: f64,
+    threads: usize,
+) -> RunReport {
+    let opts = RunOptions {
+        until,
+        out_dir: None,
+        threads,
+        vtk_every: None,
+    };
+    match run(sim, &opts, &mut |_| {}) {
+        Ok(r) => r,
+        Err(e) => panic!("run failed: {e}"),
+    }
+}
