@@ -12,10 +12,13 @@ use std::process::ExitCode;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Example {
     /// Standard benchmark dam break: 1 m x 2 m column in a 4 m x 3 m tank, 0.02 m, 1.0 s.
+    #[value(name = "dam-break-2d")]
     DamBreak2d,
     /// 3D dam break: 0.4 x 0.4 x 0.8 m column in a 1.6 x 0.4 x 1.0 m tank, 0.04 m, 0.6 s.
+    #[value(name = "dam-break-3d")]
     DamBreak3d,
     /// Still water 0.5 m deep in a 1 m tank, 0.02 m, 2 s: must stay at rest.
+    #[value(name = "hydrostatic-2d")]
     Hydrostatic2d,
     /// Start-up plane Poiseuille flow of Morris et al. (1997), 40 particles across, 1 s.
     Poiseuille,
