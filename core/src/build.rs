@@ -91,6 +91,7 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
         fluid.rho.push(T::of(rho));
         fluid.pres.push(T::zero());
         fluid.mass.push(T::of(rho * cell));
+        fluid.vol.push(T::of(cell));
         fluid.visc.push(T::of(mat.viscosity));
         fluid.acc.push(Vector::zeros());
         fluid.drho.push(T::zero());
@@ -109,6 +110,7 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
         mass: vec![T::of(wall_rho0 * cell); nw],
         pres: vec![T::zero(); nw],
         rho: vec![T::of(wall_rho0); nw],
+        vol: vec![T::of(cell); nw],
         vel_visc: vec![Vector::zeros(); nw],
     };
 

@@ -77,14 +77,11 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
     #[inline(always)]
     fn coord(&self, x: &Vector<T, D>) -> [usize; D] {
         std::array::from_fn(|d| {
-            let c = ((x[d] - self.origin[d]) * self.inv_cell[d]).floor();
-            let c = c.to_f64();
-            // Out-of-range (and NaN) positions are clamped; the health check reports them.
-            if c >= 0.0 {
-                (c as usize).min(self.dims[d] - 1)
-            } else {
-                0
-            }
+            // Truncation is floor for the non-negative values of in-range points; the cast
+            // saturates negatives and NaN to 0 and the min clamps the top, so out-of-range
+            // points land in an edge cell (the health check reports them).
+            let c = ((x[d] - self.origin[d]) * self.inv_cell[d]).to_f64();
+            (c as usize).min(self.dims[d] - 1)
         })
     }
 
@@ -134,61 +131,92 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
         F: FnMut(usize, Vector<T, D>, T),
     {
         let c = self.coord(x);
-        let mut off = [0usize; D]; // 0, 1, 2 meaning -1, 0, +1
-        'cells: loop {
-            let mut lin = 0usize;
+        // Cells adjacent along x are adjacent in memory, so each row of up to three cells
+        // along x is one contiguous run of `sorted`; only the 3^(D-1) rows are enumerated.
+        let nx = self.dims[0] as isize;
+        let cx = c[0] as isize;
+        // Runs along x as (first cell, last cell, shift along x): one run, or two when a
+        // periodic x axis wraps.
+        let mut runs = [(0usize, 0usize, T::zero()); 3];
+        let mut nruns = 0;
+        if self.periodic[0] {
+            for dx in -1isize..=1 {
+                let mut cd = cx + dx;
+                let mut sh = T::zero();
+                if cd < 0 {
+                    cd += nx;
+                    sh = -self.period[0];
+                } else if cd >= nx {
+                    cd -= nx;
+                    sh = self.period[0];
+                }
+                // Merge with the previous run when contiguous and unshifted alike.
+                if nruns > 0 && runs[nruns - 1].1 + 1 == cd as usize && runs[nruns - 1].2 == sh {
+                    runs[nruns - 1].1 = cd as usize;
+                } else {
+                    runs[nruns] = (cd as usize, cd as usize, sh);
+                    nruns += 1;
+                }
+            }
+        } else {
+            runs[0] = (
+                (cx - 1).max(0) as usize,
+                (cx + 1).min(nx - 1) as usize,
+                T::zero(),
+            );
+            nruns = 1;
+        }
+        let mut off = [0usize; D]; // offsets of axes 1.. as 0, 1, 2 meaning -1, 0, +1
+        'rows: loop {
+            let mut row = 0usize;
             let mut shift = Vector::<T, D>::zeros();
             let mut valid = true;
-            for d in 0..D {
-                let cd = c[d] as isize + off[d] as isize - 1;
+            for d in 1..D {
                 let n = self.dims[d] as isize;
-                let cd = if cd < 0 {
+                let mut cd = c[d] as isize + off[d] as isize - 1;
+                if cd < 0 || cd >= n {
                     if self.periodic[d] {
-                        shift[d] = -self.period[d];
-                        cd + n
+                        shift[d] = if cd < 0 {
+                            -self.period[d]
+                        } else {
+                            self.period[d]
+                        };
+                        cd = cd.rem_euclid(n);
                     } else {
                         valid = false;
-                        0
                     }
-                } else if cd >= n {
-                    if self.periodic[d] {
-                        shift[d] = self.period[d];
-                        cd - n
-                    } else {
-                        valid = false;
-                        0
-                    }
-                } else {
-                    cd
-                };
-                lin += cd as usize * self.strides[d];
+                }
+                row += cd.max(0) as usize * self.strides[d];
             }
             if valid {
-                let (s, e) = (
-                    self.cell_start[lin] as usize,
-                    self.cell_start[lin + 1] as usize,
-                );
-                for &b in &self.sorted[s..e] {
-                    let b = b as usize;
-                    // x - (x_b + shift): the image of b next to x.
-                    let r = x - positions[b] - shift;
-                    let r2 = r.norm_squared();
-                    if r2 < self.support2 {
-                        f(b, r, r2);
+                for &(first, last, sx) in &runs[..nruns] {
+                    shift[0] = sx;
+                    let (s, e) = (
+                        self.cell_start[row + first] as usize,
+                        self.cell_start[row + last + 1] as usize,
+                    );
+                    for &b in &self.sorted[s..e] {
+                        let b = b as usize;
+                        // x - (x_b + shift): the image of b next to x.
+                        let r = x - positions[b] - shift;
+                        let r2 = r.norm_squared();
+                        if r2 < self.support2 {
+                            f(b, r, r2);
+                        }
                     }
                 }
             }
-            let mut d = 0;
+            let mut d = 1;
             loop {
+                if d == D {
+                    break 'rows;
+                }
                 off[d] += 1;
                 if off[d] < 3 {
                     break;
                 }
                 off[d] = 0;
                 d += 1;
-                if d == D {
-                    break 'cells;
-                }
             }
         }
     }

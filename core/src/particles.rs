@@ -16,6 +16,8 @@ pub struct FluidParticles<T: Real, const D: usize> {
     pub pres: Vec<T>,
     /// Masses (kg; kg/m in 2D).
     pub mass: Vec<T>,
+    /// Volumes m / rho, refreshed with the pressure so the passes need no division.
+    pub vol: Vec<T>,
     /// Dynamic viscosity used in the laminar term (Pa s).
     pub visc: Vec<T>,
     /// Accelerations from the last momentum pass (m/s2).
@@ -50,6 +52,7 @@ impl<T: Real, const D: usize> FluidParticles<T, D> {
         apply(&mut self.rho, order);
         apply(&mut self.pres, order);
         apply(&mut self.mass, order);
+        apply(&mut self.vol, order);
         apply(&mut self.visc, order);
         apply(&mut self.acc, order);
         apply(&mut self.drho, order);
@@ -71,6 +74,8 @@ pub struct WallParticles<T: Real, const D: usize> {
     pub pres: Vec<T>,
     /// Density from the extrapolated pressure (dummy model; rho0 otherwise) (kg/m3).
     pub rho: Vec<T>,
+    /// Volume m / rho.
+    pub vol: Vec<T>,
     /// Velocity that the viscous term sees: 2 v_wall - v_fluid (dummy), else v_wall (m/s).
     pub vel_visc: Vec<Vector<T, D>>,
 }

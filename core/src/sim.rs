@@ -114,26 +114,34 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             rho: &f.rho,
             pres: &f.pres,
             mass: &f.mass,
+            vol: &f.vol,
             visc: &f.visc,
             material: &f.material,
         }
     }
 
-    /// Pressures from densities (Tait).
+    /// Pressures (Tait) and volumes from densities.
     fn update_pressure(&mut self) {
         let eos = self.params.eos;
         let rho0 = &self.params.rho0;
         let FluidParticles {
             rho,
             pres,
+            vol,
+            mass,
             material,
             ..
         } = &mut self.fluid;
         pres.par_iter_mut()
+            .zip(vol.par_iter_mut())
             .zip(rho.par_iter())
+            .zip(mass.par_iter())
             .zip(material.par_iter())
             .with_min_len(4096)
-            .for_each(|((p, &r), &m)| *p = eos.pressure(r, rho0[m as usize]));
+            .for_each(|((((p, v), &r), &m), &mat)| {
+                *p = eos.pressure(r, rho0[mat as usize]);
+                *v = m / r;
+            });
     }
 
     fn with_kernel<R>(&mut self, f: impl FnOnce(&mut Self, &dyn KernelDispatch<T, D>) -> R) -> R {
@@ -399,6 +407,7 @@ fn wall_view<T: Real, const D: usize>(w: &WallParticles<T, D>) -> WallView<'_, T
         pos: &w.pos,
         vel: &w.vel,
         mass: &w.mass,
+        vol: &w.vol,
         pres: &w.pres,
         rho: &w.rho,
         vel_visc: &w.vel_visc,

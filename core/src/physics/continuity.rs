@@ -49,7 +49,7 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize, const DIFFUSION: bool, const D
                     return;
                 }
                 let f = kernel.f(r2.sqrt());
-                let vol_b = fluid.mass[b] / fluid.rho[b];
+                let vol_b = fluid.vol[b];
                 d += pair::continuity(rho_a, vol_b, &(va - fluid.vel[b]), f, &r);
                 if DIFFUSION && fluid.material[b] == mat_a {
                     d += pair::diffusion(
@@ -68,7 +68,7 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize, const DIFFUSION: bool, const D
             if DUMMY {
                 wgrid.for_each_neighbour(&xa, walls.pos, |w, r, r2| {
                     let f = kernel.f(r2.sqrt());
-                    let vol_w = walls.mass[w] / walls.rho[w];
+                    let vol_w = walls.vol[w];
                     d += pair::continuity(rho_a, vol_w, &(va - walls.vel[w]), f, &r);
                 });
             }

@@ -28,16 +28,18 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize>(
         vel,
         pres,
         rho,
+        vol,
+        mass,
         vel_visc,
-        ..
     } = walls;
-    let (pos, vel) = (&*pos, &*vel);
+    let (pos, vel, mass) = (&*pos, &*vel, &*mass);
     pres.par_iter_mut()
         .zip(rho.par_iter_mut())
+        .zip(vol.par_iter_mut())
         .zip(vel_visc.par_iter_mut())
         .enumerate()
         .with_min_len(MIN_CHUNK)
-        .for_each(|(w, ((p_out, rho_out), v_out))| {
+        .for_each(|(w, (((p_out, rho_out), vol_out), v_out))| {
             let xw = pos[w];
             let mut sw = T::zero();
             let mut sp = T::zero();
@@ -56,10 +58,12 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize>(
                 let p = if p > T::zero() { p } else { T::zero() };
                 *p_out = p;
                 *rho_out = eos.density(p, rho0);
+                *vol_out = mass[w] / *rho_out;
                 *v_out = vel[w] * T::of(2.0) - sv / sw;
             } else {
                 *p_out = T::zero();
                 *rho_out = rho0;
+                *vol_out = mass[w] / rho0;
                 *v_out = vel[w];
             }
         });

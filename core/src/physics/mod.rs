@@ -23,6 +23,8 @@ pub struct FluidView<'a, T: Real, const D: usize> {
     pub pres: &'a [T],
     /// Masses.
     pub mass: &'a [T],
+    /// Volumes m / rho.
+    pub vol: &'a [T],
     /// Dynamic viscosities.
     pub visc: &'a [T],
     /// Material indices.
@@ -38,6 +40,8 @@ pub struct WallView<'a, T: Real, const D: usize> {
     pub vel: &'a [Vector<T, D>],
     /// Masses.
     pub mass: &'a [T],
+    /// Volumes m / rho.
+    pub vol: &'a [T],
     /// Extrapolated pressures (dummy model).
     pub pres: &'a [T],
     /// Densities.

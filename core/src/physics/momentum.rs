@@ -51,6 +51,7 @@ pub fn run<
             let xa = fluid.pos[a];
             let va = fluid.vel[a];
             let rho_a = fluid.rho[a];
+            let inv_rho_a = T::one() / rho_a;
             let p_a = fluid.pres[a];
             let mu_a = fluid.visc[a];
             let mut acc = c.gravity;
@@ -59,33 +60,31 @@ pub fn run<
                     return;
                 }
                 let f = kernel.f(r2.sqrt());
-                let m_b = fluid.mass[b];
-                let rho_b = fluid.rho[b];
-                acc += pair::pressure(m_b, p_a, fluid.pres[b], rho_a, rho_b, f, &r);
+                let vol_b = fluid.vol[b];
+                acc += pair::pressure(vol_b, p_a, fluid.pres[b], inv_rho_a, f, &r);
                 if LAMINAR || ARTIFICIAL {
                     let v_ab = va - fluid.vel[b];
+                    let inv_r2e = T::one() / (r2 + c.eps2);
                     if LAMINAR {
                         acc += pair::laminar(
-                            m_b,
+                            vol_b,
                             mu_a + fluid.visc[b],
-                            rho_a,
-                            rho_b,
+                            inv_rho_a,
                             f,
                             r2,
-                            c.eps2,
+                            inv_r2e,
                             &v_ab,
                         );
                     }
                     if ARTIFICIAL {
                         acc += pair::artificial(
-                            m_b,
+                            fluid.mass[b],
                             rho_a,
-                            rho_b,
+                            fluid.rho[b],
                             c.alpha_c0_h,
                             f,
                             &r,
-                            r2,
-                            c.eps2,
+                            inv_r2e,
                             &v_ab,
                         );
                     }
@@ -93,21 +92,20 @@ pub fn run<
             });
             wgrid.for_each_neighbour(&xa, walls.pos, |w, r, r2| {
                 let f = kernel.f(r2.sqrt());
-                let m_w = walls.mass[w];
-                let rho_w = walls.rho[w];
+                let vol_w = walls.vol[w];
                 if DUMMY {
-                    acc += pair::pressure(m_w, p_a, walls.pres[w], rho_a, rho_w, f, &r);
+                    acc += pair::pressure(vol_w, p_a, walls.pres[w], inv_rho_a, f, &r);
                 }
                 if LAMINAR {
                     // No-slip: the wall particle's viscous velocity (its own for repulsive walls).
+                    let inv_r2e = T::one() / (r2 + c.eps2);
                     acc += pair::laminar(
-                        m_w,
+                        vol_w,
                         mu_a + mu_a,
-                        rho_a,
-                        rho_w,
+                        inv_rho_a,
                         f,
                         r2,
-                        c.eps2,
+                        inv_r2e,
                         &(va - walls.vel_visc[w]),
                     );
                 }

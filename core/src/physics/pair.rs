@@ -4,43 +4,40 @@
 use crate::real::{Real, Vector};
 
 /// Pressure acceleration (symmetric form, conserves momentum):
-/// a_a += -m_b (p_a + p_b) / (rho_a rho_b) grad_a W_ab.
+/// a_a += -m_b (p_a + p_b) / (rho_a rho_b) grad_a W_ab, written with V_b = m_b / rho_b.
 #[inline(always)]
 pub fn pressure<T: Real, const D: usize>(
-    m_b: T,
+    vol_b: T,
     p_a: T,
     p_b: T,
-    rho_a: T,
-    rho_b: T,
+    inv_rho_a: T,
     f: T,
     r: &Vector<T, D>,
 ) -> Vector<T, D> {
-    r * (-(m_b * (p_a + p_b) / (rho_a * rho_b)) * f)
+    r * (-(vol_b * (p_a + p_b) * inv_rho_a) * f)
 }
 
 /// Laminar viscosity of Morris, Fox & Zhu (1997), eq. 8:
 /// a_a += m_b (mu_a + mu_b) / (rho_a rho_b) (x_ab . grad_a W_ab) / (r^2 + eps^2) v_ab,
-/// with x_ab . grad_a W_ab = f r^2 and eps^2 = 0.01 h^2.
-// A pair formula takes its operands directly; bundling them would hide the equation.
+/// with x_ab . grad_a W_ab = f r^2, eps^2 = 0.01 h^2 and V_b = m_b / rho_b; `inv_r2e` is
+/// 1 / (r^2 + eps^2).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn laminar<T: Real, const D: usize>(
-    m_b: T,
+    vol_b: T,
     mu_sum: T,
-    rho_a: T,
-    rho_b: T,
+    inv_rho_a: T,
     f: T,
     r2: T,
-    eps2: T,
+    inv_r2e: T,
     v_ab: &Vector<T, D>,
 ) -> Vector<T, D> {
-    v_ab * (m_b * mu_sum / (rho_a * rho_b) * f * r2 / (r2 + eps2))
+    v_ab * (vol_b * mu_sum * inv_rho_a * f * r2 * inv_r2e)
 }
 
 /// Monaghan (1992) artificial viscosity: for approaching pairs (v_ab . x_ab < 0),
 /// Pi_ab = -alpha c0 mu_ab / rho_mean with mu_ab = h v_ab . x_ab / (r^2 + eps^2), and
-/// a_a += -m_b Pi_ab grad_a W_ab. `alpha_c0_h` is alpha c0 h.
-// A pair formula takes its operands directly; bundling them would hide the equation.
+/// a_a += -m_b Pi_ab grad_a W_ab. `alpha_c0_h` is alpha c0 h and `inv_r2e` 1 / (r^2 + eps^2).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn artificial<T: Real, const D: usize>(
@@ -50,15 +47,14 @@ pub fn artificial<T: Real, const D: usize>(
     alpha_c0_h: T,
     f: T,
     r: &Vector<T, D>,
-    r2: T,
-    eps2: T,
+    inv_r2e: T,
     v_ab: &Vector<T, D>,
 ) -> Vector<T, D> {
     let vr = v_ab.dot(r);
     if vr >= T::zero() {
         return Vector::zeros();
     }
-    let pi = -alpha_c0_h * vr / (r2 + eps2) * T::of(2.0) / (rho_a + rho_b);
+    let pi = -alpha_c0_h * vr * inv_r2e * T::of(2.0) / (rho_a + rho_b);
     r * (-m_b * pi * f)
 }
 
