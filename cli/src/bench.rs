@@ -27,12 +27,7 @@ pub fn run(
         scene.duration = until;
         for &p in precisions {
             for &t in threads {
-                let opts = RunOptions {
-                    until,
-                    out_dir: None,
-                    threads: t,
-                    vtk_every: None,
-                };
+                let opts = RunOptions::quiet(until, t);
                 match solve(&scene, p, &opts, &mut |_| {}, &mut |_| {}) {
                     Ok(o) => {
                         let r = &o.report;

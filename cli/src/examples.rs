@@ -50,13 +50,8 @@ pub fn run(
     if let Some(t) = until {
         scene.duration = t;
     }
-    let vtk_every = Some(scene.duration / 50.0);
-    let opts = RunOptions {
-        until: scene.duration,
-        out_dir: Some(out.to_path_buf()),
-        threads,
-        vtk_every,
-    };
+    scene.output.vtk_every = Some(scene.duration / 50.0);
+    let opts = RunOptions::for_scene(&scene, Some(out.to_path_buf()), threads);
     let mut on_build = |s: &str| {
         if !quiet {
             eprintln!("{s}");

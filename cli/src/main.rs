@@ -3,6 +3,7 @@
 
 mod bench;
 mod examples;
+mod scenario_cmd;
 mod solve;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -23,7 +24,7 @@ pub enum Precision {
     name = "slidewave",
     version,
     about = "Weakly-compressible SPH for submarine landslides and the waves they raise",
-    after_help = "Examples:\n  slidewave example dam-break-2d --out out/dam-break\n  slidewave example hydrostatic-2d --precision f32 --until 1.0\n  slidewave bench --spacings 0.02,0.01 --threads 1,2"
+    after_help = "Examples:\n  slidewave check scenarios/dam-break-2d.sw\n  slidewave run scenarios/dam-break-2d.sw --out out/dam-break\n  slidewave run scenarios/site-transect-2d.sw --precision f32 --spacing 0.02\n  slidewave example hydrostatic-2d --until 1.0\n  slidewave bench --spacings 0.02,0.01 --threads 1,2\n\nExit codes: 0 ok, 1 the run failed, 2 bad input."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -32,6 +33,48 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Run a scenario file: writes run.json, the .pvd and .vtu snapshots, gauges.csv,
+    /// profiles.csv and a copy of the scenario to --out.
+    Run {
+        /// Scenario file (.sw).
+        file: PathBuf,
+        /// Output directory (created if missing).
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Solver precision (default: the scenario's, else f64).
+        #[arg(long, value_enum)]
+        precision: Option<Precision>,
+        /// Worker threads (results are identical for any count).
+        #[arg(long, default_value_t = default_threads())]
+        threads: usize,
+        /// Particle spacing in m (replaces the scenario's).
+        #[arg(long)]
+        spacing: Option<f64>,
+        /// End time in s (replaces the scenario's duration).
+        #[arg(long)]
+        until: Option<f64>,
+        /// No progress display.
+        #[arg(long)]
+        quiet: bool,
+        /// Refuse scenes estimated above this many particles.
+        #[arg(long, default_value_t = 20_000_000)]
+        max_particles: u64,
+    },
+    /// Parse and check a scenario and print its summary (particles per material, model plan,
+    /// estimated dt and memory). Nothing is run.
+    Check {
+        /// Scenario file (.sw).
+        file: PathBuf,
+        /// Precision to size the summary for.
+        #[arg(long, value_enum)]
+        precision: Option<Precision>,
+        /// Particle spacing in m (replaces the scenario's).
+        #[arg(long)]
+        spacing: Option<f64>,
+        /// Refuse scenes estimated above this many particles.
+        #[arg(long, default_value_t = 20_000_000)]
+        max_particles: u64,
+    },
     /// Run one of the bundled cases and write VTK, .pvd and run.json to --out.
     Example {
         /// Which case.
@@ -85,6 +128,36 @@ fn default_threads() -> usize {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
+        Command::Run {
+            file,
+            out,
+            precision,
+            threads,
+            spacing,
+            until,
+            quiet,
+            max_particles,
+        } => {
+            let inputs = scenario_cmd::Inputs {
+                file,
+                spacing,
+                max_particles,
+            };
+            scenario_cmd::run(&inputs, &out, precision, threads, until, quiet)
+        }
+        Command::Check {
+            file,
+            precision,
+            spacing,
+            max_particles,
+        } => {
+            let inputs = scenario_cmd::Inputs {
+                file,
+                spacing,
+                max_particles,
+            };
+            scenario_cmd::check(&inputs, precision)
+        }
         Command::Example {
             name,
             out,

@@ -82,7 +82,11 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
     for (i, s) in seeds.iter().enumerate() {
         let mat = &scene.fluids[s.material];
         let rho = if g_down > 0.0 {
-            hydrostatic_density(mat.density, b, g_down, s.surface - s.pos[D - 1])
+            // Depth of this material that weighs as much as what is above the particle.
+            let over = s.above.map_or(0.0, |(level, m)| {
+                (level - s.surface) * scene.fluids[m].density / mat.density
+            });
+            hydrostatic_density(mat.density, b, g_down, s.surface - s.pos[D - 1] + over)
         } else {
             mat.density
         };

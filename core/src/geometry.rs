@@ -6,16 +6,19 @@ use crate::real::Vector;
 use crate::scene::{Aabb, RegionShape, Scene, Wall};
 use std::collections::HashSet;
 
-/// A placed fluid particle: position, material, and the height of its region's free surface
-/// (for the hydrostatic initial density).
+/// A placed fluid particle: position, material, and what lies above it at rest (for the
+/// hydrostatic initial density).
 #[derive(Clone, Debug)]
 pub struct FluidSeed<const D: usize> {
     /// Position (m).
     pub pos: Vector<f64, D>,
     /// Material index.
     pub material: usize,
-    /// Height of the free surface above this particle's region (m, last axis).
+    /// Top of this particle's own region (m, last axis).
     pub surface: f64,
+    /// A water level above the region's top, with the material that fills up to it
+    /// (a slide under water carries that water's weight).
+    pub above: Option<(f64, usize)>,
 }
 
 /// Signed distance from `p` to a wall: negative inside the solid.
@@ -23,6 +26,13 @@ pub fn wall_distance<const D: usize>(wall: &Wall, p: &Vector<f64, D>) -> f64 {
     match wall {
         Wall::Box(b) => box_distance(b, p),
         Wall::Polyline(pts) => polyline_distance(pts, p[0], p[1]),
+        Wall::HeightField(h) => {
+            if D == 3 {
+                h.distance(p[0], p[1], p[2])
+            } else {
+                f64::INFINITY
+            }
+        }
     }
 }
 
@@ -112,21 +122,33 @@ fn inside_domain<const D: usize>(domain: &Aabb, p: &Vector<f64, D>) -> bool {
 pub fn place_fluid<const D: usize>(scene: &Scene) -> Vec<FluidSeed<D>> {
     let dp = scene.spacing;
     let keep_out = 0.5 * dp * (1.0 - 1e-6);
+    // The highest `BelowLevel` region: the water that submerged regions sit in.
+    let water = scene
+        .regions
+        .iter()
+        .filter_map(|r| match r.shape {
+            RegionShape::BelowLevel(level) => Some((level, r.material)),
+            _ => None,
+        })
+        .fold(None, |best: Option<(f64, usize)>, w| match best {
+            Some(b) if b.0 >= w.0 => Some(b),
+            _ => Some(w),
+        });
     let mut taken: HashSet<[i64; D]> = HashSet::new();
     let mut out = Vec::new();
     for region in &scene.regions {
-        let (min, max, surface) = match &region.shape {
-            RegionShape::Box(b) => (b.min.clone(), b.max.clone(), b.max[D - 1]),
-            RegionShape::BelowLevel(level) => {
-                let mut max = scene.domain.max.clone();
-                max[D - 1] = max[D - 1].min(*level);
-                (scene.domain.min.clone(), max, *level)
-            }
+        let b = region.shape.bounds(&scene.domain);
+        let surface = b.max[D - 1];
+        let above = match (&region.shape, water) {
+            (RegionShape::BelowLevel(_), _) => None,
+            (_, Some((level, mat))) if level > surface => Some((level, mat)),
+            _ => None,
         };
-        for_lattice_in::<D>(&min, &max, dp, |idx| {
+        for_lattice_in::<D>(&b.min, &b.max, dp, |idx| {
             let p = point_of(idx, dp);
             if !inside_domain(&scene.domain, &p)
                 || taken.contains(&idx)
+                || !region.shape.contains(p.as_slice())
                 || scene.walls.iter().any(|w| wall_distance(w, &p) < keep_out)
             {
                 return;
@@ -136,6 +158,7 @@ pub fn place_fluid<const D: usize>(scene: &Scene) -> Vec<FluidSeed<D>> {
                 pos: p,
                 material: region.material,
                 surface,
+                above,
             });
         });
     }
@@ -168,6 +191,36 @@ pub fn place_walls<const D: usize>(scene: &Scene) -> Vec<Vector<f64, D>> {
                     let sd = box_distance(b, &p);
                     let in_period =
                         (0..D).all(|d| !scene.periodic[d] || p[d] < scene.domain.max[d]);
+                    if sd < 0.0 && sd > -depth && in_period && !taken.contains(&idx) {
+                        taken.insert(idx);
+                        out.push(p);
+                    }
+                });
+            }
+            Wall::HeightField(h) => {
+                if D != 3 {
+                    continue;
+                }
+                // Lattice points under the bed, within the wall depth of it, inside the domain's
+                // plan (grown by the depth on non-periodic axes).
+                let grow = |d: usize| if scene.periodic[d] { 0.0 } else { depth };
+                let zmin = h.z.iter().copied().fold(f64::INFINITY, f64::min) - 2.0 * depth;
+                let zmax = h.z.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                let min = [
+                    scene.domain.min[0] - grow(0),
+                    scene.domain.min[1] - grow(1),
+                    zmin.max(scene.domain.min[2] - depth),
+                ];
+                let max = [
+                    scene.domain.max[0] + grow(0),
+                    scene.domain.max[1] + grow(1),
+                    zmax.min(scene.domain.max[2]),
+                ];
+                for_lattice_in::<D>(&min, &max, dp, |idx| {
+                    let p = point_of(idx, dp);
+                    let sd = h.distance(p[0], p[1], p[2]);
+                    let in_period =
+                        (0..2).all(|d| !scene.periodic[d] || p[d] < scene.domain.max[d]);
                     if sd < 0.0 && sd > -depth && in_period && !taken.contains(&idx) {
                         taken.insert(idx);
                         out.push(p);

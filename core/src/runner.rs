@@ -1,15 +1,18 @@
 //! Runs a simulation to its end time on a thread pool of its own, writing VTK snapshots, the
 //! `.pvd` collection and `run.json`, and reporting progress through a callback.
 
+use crate::gauges::{pressure_at, surface_elevation};
 use crate::health::HealthError;
 use crate::io::atomic::write_string_atomic;
 use crate::io::pvd::PvdCollection;
 use crate::output::{write_fluid_snapshot, write_wall_snapshot};
 use crate::plan::ModelPlan;
 use crate::real::Real;
+use crate::scene::{Gauge, Profile, Scene};
 use crate::sim::Simulation;
 use crate::timestep::DtStats;
 use serde::Serialize;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use thiserror::Error;
@@ -25,6 +28,40 @@ pub struct RunOptions {
     pub threads: usize,
     /// Snapshot interval (s); None writes the first and the last state only.
     pub vtk_every: Option<f64>,
+    /// Gauges sampled into gauges.csv.
+    pub gauges: Vec<Gauge>,
+    /// Gauge sampling interval (s); None: 1/200 of the run.
+    pub gauge_every: Option<f64>,
+    /// Profiles written to profiles.csv.
+    pub profiles: Vec<Profile>,
+}
+
+impl RunOptions {
+    /// Options from a scene's output settings, to its duration.
+    pub fn for_scene(scene: &Scene, out_dir: Option<PathBuf>, threads: usize) -> Self {
+        RunOptions {
+            until: scene.duration,
+            out_dir,
+            threads,
+            vtk_every: scene.output.vtk_every,
+            gauges: scene.output.gauges.clone(),
+            gauge_every: scene.output.gauge_every,
+            profiles: scene.output.profiles.clone(),
+        }
+    }
+
+    /// Options that write nothing.
+    pub fn quiet(until: f64, threads: usize) -> Self {
+        RunOptions {
+            until,
+            out_dir: None,
+            threads,
+            vtk_every: None,
+            gauges: Vec::new(),
+            gauge_every: None,
+            profiles: Vec::new(),
+        }
+    }
 }
 
 /// Progress after a step.
@@ -218,6 +255,114 @@ pub fn run<T: Real, const D: usize>(
     pool.install(|| run_in_pool(sim, opts, progress))
 }
 
+fn fmt_point(p: &[f64]) -> String {
+    p.iter()
+        .map(|x| format!("{x}"))
+        .collect::<Vec<_>>()
+        .join(";")
+}
+
+fn csv_value(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.6e}")
+    } else {
+        String::new()
+    }
+}
+
+/// gauges.csv, written row by row and flushed, so a crash keeps every row sampled so far.
+struct GaugeWriter {
+    file: std::io::BufWriter<std::fs::File>,
+    gauges: Vec<Gauge>,
+}
+
+impl GaugeWriter {
+    fn create(path: &Path, gauges: &[Gauge]) -> std::io::Result<Self> {
+        let mut file = std::io::BufWriter::new(std::fs::File::create(path)?);
+        let mut header = vec!["time [s]".to_string()];
+        for g in gauges {
+            header.push(match g {
+                Gauge::Surface(at) => format!("surface at ({}) m [m]", fmt_point(at)),
+                Gauge::Pressure(at) => format!("pressure at ({}) m [Pa]", fmt_point(at)),
+            });
+        }
+        writeln!(file, "{}", header.join(","))?;
+        Ok(GaugeWriter {
+            file,
+            gauges: gauges.to_vec(),
+        })
+    }
+
+    fn sample<T: Real, const D: usize>(&mut self, sim: &Simulation<T, D>) -> std::io::Result<()> {
+        let mut row = vec![format!("{:.9e}", sim.time)];
+        for g in &self.gauges {
+            row.push(csv_value(match g {
+                Gauge::Surface(at) => surface_elevation(sim, at),
+                Gauge::Pressure(at) => pressure_at(sim, at),
+            }));
+        }
+        writeln!(self.file, "{}", row.join(","))?;
+        self.file.flush()
+    }
+}
+
+/// profiles.csv in long form (time, x, y, surface), one block per profile time.
+struct ProfileWriter {
+    file: std::io::BufWriter<std::fs::File>,
+    /// (profile index, time) not yet written, earliest first.
+    pending: Vec<(usize, f64)>,
+    profiles: Vec<Profile>,
+}
+
+impl ProfileWriter {
+    fn create(path: &Path, profiles: &[Profile]) -> std::io::Result<Self> {
+        let mut file = std::io::BufWriter::new(std::fs::File::create(path)?);
+        writeln!(
+            file,
+            "profile,requested time [s],time [s],x [m],y [m],surface [m]"
+        )?;
+        let mut pending: Vec<(usize, f64)> = profiles
+            .iter()
+            .enumerate()
+            .flat_map(|(i, p)| p.times.iter().map(move |&t| (i, t)))
+            .collect();
+        pending.sort_by(|a, b| a.1.total_cmp(&b.1));
+        Ok(ProfileWriter {
+            file,
+            pending,
+            profiles: profiles.to_vec(),
+        })
+    }
+
+    fn due<T: Real, const D: usize>(&mut self, sim: &Simulation<T, D>) -> std::io::Result<()> {
+        while let Some(&(i, t)) = self.pending.first() {
+            if sim.time + 1e-12 < t {
+                break;
+            }
+            self.pending.remove(0);
+            let p = &self.profiles[i];
+            for k in 0..p.points {
+                let x = p.from + (p.to - p.from) * k as f64 / (p.points - 1) as f64;
+                let at = if D == 3 { vec![x, p.y] } else { vec![x] };
+                let z = surface_elevation(sim, &at);
+                writeln!(
+                    self.file,
+                    "{i},{t},{:.9e},{x:.6e},{},{}",
+                    sim.time,
+                    if D == 3 {
+                        format!("{:.6e}", p.y)
+                    } else {
+                        String::new()
+                    },
+                    csv_value(z)
+                )?;
+            }
+            self.file.flush()?;
+        }
+        Ok(())
+    }
+}
+
 fn run_in_pool<T: Real, const D: usize>(
     sim: &mut Simulation<T, D>,
     opts: &RunOptions,
@@ -236,6 +381,29 @@ fn run_in_pool<T: Real, const D: usize>(
         }
         None => None,
     };
+    let mut gauges = match &opts.out_dir {
+        Some(dir) if !opts.gauges.is_empty() => {
+            Some(GaugeWriter::create(&dir.join("gauges.csv"), &opts.gauges)?)
+        }
+        _ => None,
+    };
+    let mut profiles = match &opts.out_dir {
+        Some(dir) if !opts.profiles.is_empty() => Some(ProfileWriter::create(
+            &dir.join("profiles.csv"),
+            &opts.profiles,
+        )?),
+        _ => None,
+    };
+    if let Some(g) = gauges.as_mut() {
+        g.sample(sim)?;
+    }
+    if let Some(p) = profiles.as_mut() {
+        p.due(sim)?;
+    }
+    let gauge_every = opts
+        .gauge_every
+        .unwrap_or((opts.until - sim.time).max(0.0) / 200.0);
+    let mut next_gauge = sim.time + gauge_every;
     let every = opts.vtk_every.unwrap_or(f64::INFINITY);
     let mut next_out = sim.time + every;
     let particles = sim.particle_count() as f64;
@@ -260,6 +428,21 @@ fn run_in_pool<T: Real, const D: usize>(
             while next_out <= sim.time + 1e-12 {
                 next_out += every;
             }
+        }
+        if let Some(g) = gauges.as_mut()
+            && sim.time + 1e-12 >= next_gauge
+        {
+            g.sample(sim)?;
+            next_gauge = if gauge_every > 0.0 {
+                ((sim.time + 1e-12) / gauge_every)
+                    .floor()
+                    .mul_add(gauge_every, gauge_every)
+            } else {
+                sim.time
+            };
+        }
+        if let Some(p) = profiles.as_mut() {
+            p.due(sim)?;
         }
         let elapsed = start.elapsed().as_secs_f64();
         progress(&Progress {

@@ -68,6 +68,131 @@ pub enum RegionShape {
     /// Everything in the domain below this height of the last axis (m), outside every wall:
     /// water above the bed and below a level.
     BelowLevel(f64),
+    /// 2D simple polygon, vertices (x, z) in m, either orientation.
+    Polygon(Vec<[f64; 2]>),
+    /// 2D disc: centre (x, z) and radius, m.
+    Circle {
+        /// Centre (m).
+        centre: [f64; 2],
+        /// Radius (m).
+        radius: f64,
+    },
+    /// 3D ellipsoid: centre and semi-axes along x, y, z, m.
+    Ellipsoid {
+        /// Centre (m).
+        centre: [f64; 3],
+        /// Semi-axes (m).
+        semi_axes: [f64; 3],
+    },
+    /// 3D prism: a polygon in the x-z plane extruded along y over `[y[0], y[1]]`, m.
+    ExtrudedPolygon {
+        /// Vertices (x, z) in m.
+        polygon: Vec<[f64; 2]>,
+        /// Extent along y (m).
+        y: [f64; 2],
+    },
+}
+
+impl RegionShape {
+    /// Bounding box, clipped to `domain` (needed for `BelowLevel`).
+    pub fn bounds(&self, domain: &Aabb) -> Aabb {
+        let dim = domain.min.len();
+        let poly_box = |p: &[[f64; 2]]| {
+            let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+            for q in p {
+                for d in 0..2 {
+                    lo[d] = lo[d].min(q[d]);
+                    hi[d] = hi[d].max(q[d]);
+                }
+            }
+            (lo, hi)
+        };
+        match self {
+            RegionShape::Box(b) => b.clone(),
+            RegionShape::BelowLevel(level) => {
+                let mut b = domain.clone();
+                b.max[dim - 1] = b.max[dim - 1].min(*level);
+                b
+            }
+            RegionShape::Polygon(p) => {
+                let (lo, hi) = poly_box(p);
+                Aabb::new(&lo, &hi)
+            }
+            RegionShape::Circle { centre, radius } => Aabb::new(
+                &[centre[0] - radius, centre[1] - radius],
+                &[centre[0] + radius, centre[1] + radius],
+            ),
+            RegionShape::Ellipsoid { centre, semi_axes } => Aabb::new(
+                &[0, 1, 2].map(|d| centre[d] - semi_axes[d]),
+                &[0, 1, 2].map(|d| centre[d] + semi_axes[d]),
+            ),
+            RegionShape::ExtrudedPolygon { polygon, y } => {
+                let (lo, hi) = poly_box(polygon);
+                Aabb::new(&[lo[0], y[0], lo[1]], &[hi[0], y[1], hi[1]])
+            }
+        }
+    }
+
+    /// True when the point `p` (dim components) is inside the shape (boundary included).
+    pub fn contains(&self, p: &[f64]) -> bool {
+        let dim = p.len();
+        match self {
+            RegionShape::Box(b) => (0..dim).all(|d| p[d] >= b.min[d] && p[d] <= b.max[d]),
+            RegionShape::BelowLevel(level) => p[dim - 1] <= *level,
+            RegionShape::Polygon(poly) => point_in_polygon(poly, p[0], p[1]),
+            RegionShape::Circle { centre, radius } => {
+                (p[0] - centre[0]).powi(2) + (p[1] - centre[1]).powi(2) <= radius * radius
+            }
+            RegionShape::Ellipsoid { centre, semi_axes } => {
+                (0..3)
+                    .map(|d| ((p[d] - centre[d]) / semi_axes[d]).powi(2))
+                    .sum::<f64>()
+                    <= 1.0
+            }
+            RegionShape::ExtrudedPolygon { polygon, y } => {
+                p[1] >= y[0] && p[1] <= y[1] && point_in_polygon(polygon, p[0], p[2])
+            }
+        }
+    }
+
+    /// Dimension the shape is written for (None: either).
+    pub fn dimension(&self) -> Option<usize> {
+        match self {
+            RegionShape::Box(b) => Some(b.min.len()),
+            RegionShape::BelowLevel(_) => None,
+            RegionShape::Polygon(_) | RegionShape::Circle { .. } => Some(2),
+            RegionShape::Ellipsoid { .. } | RegionShape::ExtrudedPolygon { .. } => Some(3),
+        }
+    }
+}
+
+/// Even-odd rule point-in-polygon test (edges count as inside).
+pub fn point_in_polygon(poly: &[[f64; 2]], x: f64, y: f64) -> bool {
+    let n = poly.len();
+    if n < 3 {
+        return false;
+    }
+    let mut inside = false;
+    let mut j = n - 1;
+    for i in 0..n {
+        let (xi, yi) = (poly[i][0], poly[i][1]);
+        let (xj, yj) = (poly[j][0], poly[j][1]);
+        // On an edge: inside.
+        let cross = (xj - xi) * (y - yi) - (yj - yi) * (x - xi);
+        if cross.abs() <= 1e-12 * (1.0 + (xj - xi).abs() + (yj - yi).abs())
+            && x >= xi.min(xj) - 1e-12
+            && x <= xi.max(xj) + 1e-12
+            && y >= yi.min(yj) - 1e-12
+            && y <= yi.max(yj) + 1e-12
+        {
+            return true;
+        }
+        if (yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi {
+            inside = !inside;
+        }
+        j = i;
+    }
+    inside
 }
 
 /// A region filled with one fluid material at rest (hydrostatic when gravity has a vertical part).
@@ -87,6 +212,47 @@ pub enum Wall {
     /// A 2D polyline (m); the solid lies on the right of the direction of travel, so a bed
     /// given from left to right is solid below. Particles follow the line in layers.
     Polyline(Vec<[f64; 2]>),
+    /// A 3D bed z = h(x, y), bilinear between grid nodes, solid below.
+    HeightField(HeightField),
+}
+
+/// A regular grid of bed heights (m), node (i, j) at (x0 + i dx, y0 + j dy), row-major in x.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HeightField {
+    /// Position of node (0, 0) (m).
+    pub origin: [f64; 2],
+    /// Node spacing along x and y (m).
+    pub cell: [f64; 2],
+    /// Node counts along x and y (each >= 2).
+    pub nodes: [usize; 2],
+    /// Heights, `nodes[0] * nodes[1]` values, index i + j nodes[0] (m).
+    pub z: Vec<f64>,
+}
+
+impl HeightField {
+    /// Bilinear height at (x, y); outside the grid the edge value is extended.
+    pub fn height(&self, x: f64, y: f64) -> f64 {
+        let [nx, ny] = self.nodes;
+        let fx = ((x - self.origin[0]) / self.cell[0]).clamp(0.0, (nx - 1) as f64);
+        let fy = ((y - self.origin[1]) / self.cell[1]).clamp(0.0, (ny - 1) as f64);
+        let i = (fx.floor() as usize).min(nx - 2);
+        let j = (fy.floor() as usize).min(ny - 2);
+        let (tx, ty) = (fx - i as f64, fy - j as f64);
+        let z = |i: usize, j: usize| self.z[i + j * nx];
+        (1.0 - tx) * (1.0 - ty) * z(i, j)
+            + tx * (1.0 - ty) * z(i + 1, j)
+            + (1.0 - tx) * ty * z(i, j + 1)
+            + tx * ty * z(i + 1, j + 1)
+    }
+
+    /// Approximate signed distance of (x, y, z) to the bed: vertical offset times the cosine
+    /// of the local slope (exact for a plane), negative below the bed.
+    pub fn distance(&self, x: f64, y: f64, z: f64) -> f64 {
+        let e = 0.25 * self.cell[0].min(self.cell[1]);
+        let hx = (self.height(x + e, y) - self.height(x - e, y)) / (2.0 * e);
+        let hy = (self.height(x, y + e) - self.height(x, y - e)) / (2.0 * e);
+        (z - self.height(x, y)) / (1.0 + hx * hx + hy * hy).sqrt()
+    }
 }
 
 /// How walls act on the fluid.
@@ -164,6 +330,36 @@ impl Default for Numerics {
 pub struct OutputSettings {
     /// Write a VTK snapshot every so many seconds of simulated time (None: first and last only).
     pub vtk_every: Option<f64>,
+    /// Gauge sampling interval (s); None: 1/200 of the duration.
+    pub gauge_every: Option<f64>,
+    /// Time-series gauges, written to gauges.csv.
+    pub gauges: Vec<Gauge>,
+    /// Free-surface profiles, written to profiles.csv.
+    pub profiles: Vec<Profile>,
+}
+
+/// A time-series gauge.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Gauge {
+    /// Free-surface elevation (m) above the point (x) in 2D or (x, y) in 3D.
+    Surface(Vec<f64>),
+    /// Pressure (Pa) at a point (Shepard-interpolated from the fluid).
+    Pressure(Vec<f64>),
+}
+
+/// A free-surface profile along x at given times.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Profile {
+    /// First x (m).
+    pub from: f64,
+    /// Last x (m).
+    pub to: f64,
+    /// Number of points (>= 2).
+    pub points: usize,
+    /// y of the line in 3D (m); ignored in 2D.
+    pub y: f64,
+    /// Times (s) at which the profile is taken (the first step at or after each).
+    pub times: Vec<f64>,
 }
 
 /// A complete scene in SI units.
@@ -271,6 +467,22 @@ pub enum SceneError {
     /// No fluid at all.
     #[error("the scene has no fluid region")]
     NoFluid,
+    /// A region's shape is for another dimension.
+    #[error("region {region} is a {shape}D shape in a {dim}D scene")]
+    ShapeDimension {
+        /// Region index.
+        region: usize,
+        /// The shape's dimension.
+        shape: usize,
+        /// The scene's dimension.
+        dim: usize,
+    },
+    /// A polygon with fewer than three vertices.
+    #[error("region {0}: a polygon needs at least three vertices")]
+    Polygon(usize),
+    /// A malformed height field.
+    #[error("height-field wall {0} {1}")]
+    HeightField(usize, String),
     /// A wave speed cannot be derived.
     #[error("cannot derive the sound speed: gravity has no vertical part; set numerics.max_speed")]
     NoSpeedScale,
@@ -402,13 +614,49 @@ impl Scene {
                     count: self.fluids.len(),
                 });
             }
+            if let Some(d) = r.shape.dimension()
+                && d != dim
+            {
+                return Err(SceneError::ShapeDimension {
+                    region: i,
+                    shape: d,
+                    dim,
+                });
+            }
             match &r.shape {
                 RegionShape::Box(b) => check_box(&format!("region {i}"), b, dim)?,
                 RegionShape::BelowLevel(l) => {
-                    if !l.is_finite() {
-                        return Err(SceneError::NotFinite {
-                            what: format!("level of region {i}"),
-                            value: *l,
+                    finite_vec(&format!("level of region {i}"), &[*l], 1)?
+                }
+                RegionShape::Polygon(p) => {
+                    if p.len() < 3 {
+                        return Err(SceneError::Polygon(i));
+                    }
+                    for q in p {
+                        finite_vec(&format!("region {i} vertex"), q, 2)?;
+                    }
+                }
+                RegionShape::Circle { centre, radius } => {
+                    finite_vec(&format!("region {i} centre"), centre, 2)?;
+                    positive(&format!("radius of region {i}"), *radius)?;
+                }
+                RegionShape::Ellipsoid { centre, semi_axes } => {
+                    finite_vec(&format!("region {i} centre"), centre, 3)?;
+                    for a in semi_axes {
+                        positive(&format!("semi-axis of region {i}"), *a)?;
+                    }
+                }
+                RegionShape::ExtrudedPolygon { polygon, y } => {
+                    if polygon.len() < 3 {
+                        return Err(SceneError::Polygon(i));
+                    }
+                    for q in polygon {
+                        finite_vec(&format!("region {i} vertex"), q, 2)?;
+                    }
+                    finite_vec(&format!("region {i} y range"), y, 2)?;
+                    if y[0] >= y[1] {
+                        return Err(SceneError::EmptyBox {
+                            what: format!("region {i} y range"),
                         });
                     }
                 }
@@ -425,6 +673,48 @@ impl Scene {
                         finite_vec(&format!("wall {i} point"), q, 2)?;
                     }
                 }
+                Wall::HeightField(h) => {
+                    if dim != 3 {
+                        return Err(SceneError::HeightField(i, "needs a 3D scene".into()));
+                    }
+                    if h.nodes[0] < 2 || h.nodes[1] < 2 || h.z.len() != h.nodes[0] * h.nodes[1] {
+                        return Err(SceneError::HeightField(
+                            i,
+                            "needs at least 2 x 2 nodes and one height per node".into(),
+                        ));
+                    }
+                    finite_vec(&format!("wall {i} origin"), &h.origin, 2)?;
+                    positive(&format!("wall {i} cell x"), h.cell[0])?;
+                    positive(&format!("wall {i} cell y"), h.cell[1])?;
+                    if h.z.iter().any(|z| !z.is_finite()) {
+                        return Err(SceneError::HeightField(
+                            i,
+                            "has a height that is not a finite number".into(),
+                        ));
+                    }
+                }
+            }
+        }
+        let o = &self.output;
+        if let Some(e) = o.gauge_every {
+            positive("gauge interval", e)?;
+        }
+        for g in &o.gauges {
+            match g {
+                Gauge::Surface(p) => finite_vec("surface gauge position", p, dim - 1)?,
+                Gauge::Pressure(p) => finite_vec("pressure gauge position", p, dim)?,
+            }
+        }
+        for p in &o.profiles {
+            finite_vec("profile range", &[p.from, p.to, p.y], 3)?;
+            if p.points < 2 || p.points > 100_000 || p.from >= p.to {
+                return Err(SceneError::NotPositive {
+                    what: "profile: points (2 to 100000) and from < to".into(),
+                    value: p.points as f64,
+                });
+            }
+            for t in &p.times {
+                finite_vec("profile time", &[*t], 1)?;
             }
         }
         if n.max_speed.is_none() && self.gravity[dim - 1] == 0.0 {
@@ -448,14 +738,7 @@ impl Scene {
         let depth = self.wall_layers() as f64 * self.spacing;
         let mut total = 0.0f64;
         for r in &self.regions {
-            let v = match &r.shape {
-                RegionShape::Box(b) => clip(b, &self.domain).volume(),
-                RegionShape::BelowLevel(level) => {
-                    let mut b = self.domain.clone();
-                    b.max[dim - 1] = level.min(b.max[dim - 1]);
-                    b.volume()
-                }
-            };
+            let v = clip(&r.shape.bounds(&self.domain), &self.domain).volume();
             total += v / cell;
         }
         for w in &self.walls {
@@ -467,6 +750,13 @@ impl Scene {
                         .map(|s| ((s[1][0] - s[0][0]).powi(2) + (s[1][1] - s[0][1]).powi(2)).sqrt())
                         .sum();
                     (len / self.spacing + p.len() as f64) * self.wall_layers() as f64
+                }
+                Wall::HeightField(_) => {
+                    // The bed's plan area (clipped to the domain) times the wall depth; slopes
+                    // are allowed for by a factor of 2.
+                    let plan =
+                        self.domain.len(0).max(0.0) * self.domain.len(1.min(dim - 1)).max(0.0);
+                    2.0 * plan * depth / cell
                 }
             };
         }
@@ -483,5 +773,53 @@ fn clip(b: &Aabb, domain: &Aabb) -> Aabb {
     Aabb {
         min: (0..dim).map(|d| b.min[d].max(domain.min[d])).collect(),
         max: (0..dim).map(|d| b.max[d].min(domain.max[d])).collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shapes_contain_what_they_should() {
+        let tri = RegionShape::Polygon(vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]);
+        assert!(
+            tri.contains(&[0.2, 0.2]) && !tri.contains(&[0.8, 0.8]) && tri.contains(&[0.5, 0.0])
+        );
+        let c = RegionShape::Circle {
+            centre: [1.0, 1.0],
+            radius: 0.5,
+        };
+        assert!(c.contains(&[1.2, 1.2]) && !c.contains(&[1.5, 1.5]));
+        let e = RegionShape::Ellipsoid {
+            centre: [0.0; 3],
+            semi_axes: [2.0, 1.0, 0.5],
+        };
+        assert!(e.contains(&[1.9, 0.0, 0.0]) && !e.contains(&[0.0, 0.0, 0.6]));
+        let x = RegionShape::ExtrudedPolygon {
+            polygon: vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]],
+            y: [0.0, 2.0],
+        };
+        assert!(x.contains(&[0.2, 1.5, 0.2]) && !x.contains(&[0.2, 2.5, 0.2]));
+        let b = x.bounds(&Aabb::new(&[-9.0; 3], &[9.0; 3]));
+        assert_eq!(
+            (b.min.clone(), b.max.clone()),
+            (vec![0.0, 0.0, 0.0], vec![1.0, 2.0, 1.0])
+        );
+    }
+
+    #[test]
+    fn height_field_is_bilinear_and_its_distance_exact_for_a_plane() {
+        // z = 0.5 x over a 3 x 2 grid with 1 m cells
+        let h = HeightField {
+            origin: [0.0, 0.0],
+            cell: [1.0, 1.0],
+            nodes: [3, 2],
+            z: vec![0.0, 0.5, 1.0, 0.0, 0.5, 1.0],
+        };
+        assert!((h.height(1.5, 0.3) - 0.75).abs() < 1e-12);
+        assert!((h.height(5.0, 0.3) - 1.0).abs() < 1e-12); // extended edge
+        let d = h.distance(1.0, 0.5, 1.5); // 1 m above the plane, slope 0.5
+        assert!((d - 1.0 / (1.25f64).sqrt()).abs() < 1e-9);
     }
 }

@@ -1,0 +1,278 @@
+//! `slidewave run FILE` and `slidewave check FILE`.
+
+use crate::Precision;
+use crate::solve::{SolveError, progress_printer, solve};
+use indicatif::{ProgressBar, ProgressStyle};
+use slidewave_core::runner::{Progress, RunError, RunOptions};
+use slidewave_core::{Real, Scene, build};
+use slidewave_dsl::{CompileOptions, Scenario, compile};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Options shared by run and check.
+pub struct Inputs {
+    /// Scenario file.
+    pub file: PathBuf,
+    /// Spacing override (m).
+    pub spacing: Option<f64>,
+    /// Particle limit.
+    pub max_particles: u64,
+}
+
+/// Reads and compiles a scenario; on error prints the located report and returns exit code 2.
+pub fn load(inputs: &Inputs) -> Result<(Scenario, String), ExitCode> {
+    let name = inputs.file.display().to_string();
+    let bytes = match std::fs::read(&inputs.file) {
+        Ok(b) => b,
+        Err(e) => {
+            eprintln!("error: cannot read {name}: {e}");
+            return Err(ExitCode::from(2));
+        }
+    };
+    let src = match String::from_utf8(bytes) {
+        Ok(s) => s,
+        Err(e) => {
+            let valid = e.utf8_error().valid_up_to();
+            let text = String::from_utf8_lossy(e.as_bytes()).to_string();
+            let err = slidewave_dsl::ScenarioError::at(
+                &text,
+                valid..valid + 1,
+                "the file is not valid UTF-8 text",
+                Some("save the scenario as UTF-8".into()),
+            );
+            eprintln!(
+                "{}",
+                err.render(&name, &text, std::io::stderr().is_terminal())
+            );
+            return Err(ExitCode::from(2));
+        }
+    };
+    let opts = CompileOptions {
+        base_dir: inputs
+            .file
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from(".")),
+        spacing: inputs.spacing,
+        max_particles: inputs.max_particles,
+    };
+    match compile(&src, &opts) {
+        Ok(s) => Ok((s, src)),
+        Err(e) => {
+            eprintln!(
+                "{}",
+                e.render(
+                    &name,
+                    &src,
+                    std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none()
+                )
+            );
+            Err(ExitCode::from(2))
+        }
+    }
+}
+
+fn precision_of(flag: Option<Precision>, scenario: &Scenario) -> Precision {
+    flag.unwrap_or(match scenario.precision.as_deref() {
+        Some("f32") => Precision::F32,
+        _ => Precision::F64,
+    })
+}
+
+/// `slidewave run`.
+pub fn run(
+    inputs: &Inputs,
+    out: &Path,
+    precision: Option<Precision>,
+    threads: usize,
+    until: Option<f64>,
+    quiet: bool,
+) -> ExitCode {
+    let (scenario, src) = match load(inputs) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    let mut scene = scenario.scene.clone();
+    if let Some(t) = until {
+        if !(t.is_finite() && t > 0.0) {
+            eprintln!("error: --until must be a positive number of seconds");
+            return ExitCode::from(2);
+        }
+        scene.duration = t;
+    }
+    if let Err(e) = std::fs::create_dir_all(out) {
+        eprintln!("error: cannot create {}: {e}", out.display());
+        return ExitCode::from(1);
+    }
+    let copy = out.join(
+        inputs
+            .file
+            .file_name()
+            .map(PathBuf::from)
+            .unwrap_or_else(|| PathBuf::from("scenario.sw")),
+    );
+    if let Err(e) = slidewave_core::io::atomic::write_string_atomic(&copy, &src) {
+        eprintln!("error: cannot write {}: {e}", copy.display());
+        return ExitCode::from(1);
+    }
+    let precision = precision_of(precision, &scenario);
+    let opts = RunOptions::for_scene(&scene, Some(out.to_path_buf()), threads);
+    let mut on_build = |s: &str| {
+        if !quiet {
+            eprintln!("{s}");
+        }
+    };
+    let bar = if !quiet && std::io::stderr().is_terminal() {
+        let b = ProgressBar::new(1000);
+        b.set_style(
+            ProgressStyle::with_template("{bar:30} {msg} [{elapsed_precise}, ETA {eta}]")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        Some(b)
+    } else {
+        None
+    };
+    let mut lines = progress_printer(10.0);
+    let mut last_draw = 0.0;
+    let mut progress = |p: &Progress| {
+        if quiet {
+            return;
+        }
+        match &bar {
+            Some(b) => {
+                if p.elapsed - last_draw > 0.1 || p.time >= p.until {
+                    last_draw = p.elapsed;
+                    b.set_position((1000.0 * p.time / p.until).round() as u64);
+                    b.set_message(format!(
+                        "t = {:.4} / {:.4} s  step {}  {:.2e} particle-steps/s",
+                        p.time, p.until, p.steps, p.particle_steps_per_second
+                    ));
+                }
+            }
+            None => lines(p),
+        }
+    };
+    let result = solve(&scene, precision, &opts, &mut on_build, &mut progress);
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    match result {
+        Ok(o) => {
+            let r = &o.report;
+            println!(
+                "done: {} steps to t = {:.4} s in {:.2} s ({:.3e} particle-steps/s, {} threads); dt mostly by the {} limit",
+                r.steps,
+                r.simulated_time,
+                r.wall_seconds,
+                r.particle_steps_per_second,
+                r.threads,
+                r.dt.governing
+            );
+            println!("output: {}", out.display());
+            ExitCode::SUCCESS
+        }
+        Err(SolveError::Build(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+        Err(SolveError::Run(RunError::Health { error, .. })) => {
+            eprintln!("error: the run stopped: {error}");
+            eprintln!(
+                "the snapshots written before the failure, gauges.csv and run.json are in {}",
+                out.display()
+            );
+            ExitCode::from(1)
+        }
+        Err(SolveError::Run(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn summary<T: Real, const D: usize>(scene: &Scene) -> Result<String, String> {
+    let sim = build::<T, D>(scene).map_err(|e| e.to_string())?;
+    let mut counts = vec![0usize; scene.fluids.len()];
+    for &m in &sim.fluid.material {
+        counts[m as usize] += 1;
+    }
+    let size = std::mem::size_of::<T>();
+    let bytes = sim.fluid.len() * ((4 * D + 6) * size + 6)
+        + sim.walls.len() * ((3 * D + 4) * size)
+        + 16 * sim.fluid.len();
+    let (dt, limit) = sim.next_dt;
+    let mut s = format!(
+        "scenario {}: {}D, {} solver, spacing {} m, h = {:.4} m ({} x spacing), duration {} s\n",
+        scene.name,
+        D,
+        T::NAME,
+        scene.spacing,
+        sim.params.h,
+        scene.numerics.h_over_dp,
+        scene.duration
+    );
+    s += &format!(
+        "domain {:?} to {:?} m\nparticles:\n",
+        scene.domain.min, scene.domain.max
+    );
+    for (f, n) in scene.fluids.iter().zip(&counts) {
+        s += &format!(
+            "  {:<12} {:>10}  (newtonian, {} kg/m3, {} Pa.s)\n",
+            f.name, n, f.density, f.viscosity
+        );
+    }
+    s += &format!(
+        "  {:<12} {:>10}\n  {:<12} {:>10}\n",
+        "walls",
+        sim.walls.len(),
+        "total",
+        sim.particle_count()
+    );
+    s += &format!(
+        "sound speed c0 = {:.3} m/s (10 x {:.3} m/s), first dt {:.3e} s ({:?} limit), about {:.0} steps\n",
+        sim.params.eos.c0.to_f64(),
+        sim.params.max_speed,
+        dt,
+        limit,
+        (scene.duration / dt).ceil()
+    );
+    s += &format!("memory: about {:.1} MB\n", bytes as f64 / 1e6);
+    s += &format!(
+        "gauges: {}, profiles: {}\n",
+        scene.output.gauges.len(),
+        scene.output.profiles.len()
+    );
+    s += &format!("{}", sim.plan);
+    Ok(s)
+}
+
+/// `slidewave check`.
+pub fn check(inputs: &Inputs, precision: Option<Precision>) -> ExitCode {
+    let (scenario, _) = match load(inputs) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    let p = precision_of(precision, &scenario);
+    let s = &scenario.scene;
+    let text = match (p, s.dimension) {
+        (Precision::F32, 2) => summary::<f32, 2>(s),
+        (Precision::F64, 2) => summary::<f64, 2>(s),
+        (Precision::F32, _) => summary::<f32, 3>(s),
+        (Precision::F64, _) => summary::<f64, 3>(s),
+    };
+    match text {
+        Ok(t) => {
+            println!("{t}");
+            for d in &scenario.defaults {
+                println!("default: {d}");
+            }
+            println!("ok: nothing was run");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,94 @@
+//! Gauges: free-surface elevation, point pressure and free-surface profiles.
+//!
+//! Free surface: the kernel-interpolated fluid fraction phi(x) = sum_b V_b W(x - x_b) is 1 inside
+//! the fluid and falls to 0 across the surface; the surface above a point is the highest height
+//! where phi crosses 1/2. It is found by stepping down from the top of the domain in steps of
+//! dp/2 and bisecting the crossing to 1e-3 dp. Where no fluid lies below the gauge the value is
+//! NaN (written as an empty CSV field).
+//!
+//! Pressure: the Shepard interpolation sum p_b V_b W / sum V_b W at the point, NaN when the
+//! point is dry (sum V_b W below 0.1).
+
+use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
+use crate::real::{Real, Vector};
+use crate::sim::Simulation;
+
+fn with_kernel<T: Real, const D: usize, R>(
+    sim: &Simulation<T, D>,
+    f: impl Fn(&dyn Fn(T) -> T) -> R,
+) -> R {
+    match sim.params.kernel {
+        KernelKind::WendlandC2 => {
+            let k = WendlandC2::<T>::new(sim.params.h, D);
+            f(&|r| k.w(r))
+        }
+        KernelKind::CubicSpline => {
+            let k = CubicSpline::<T>::new(sim.params.h, D);
+            f(&|r| k.w(r))
+        }
+    }
+}
+
+/// Fluid fraction phi and Shepard-weighted pressure sum at a point.
+fn sums<T: Real, const D: usize>(
+    sim: &Simulation<T, D>,
+    w: &dyn Fn(T) -> T,
+    x: &Vector<T, D>,
+) -> (f64, f64) {
+    let (mut phi, mut pw) = (T::zero(), T::zero());
+    let f = &sim.fluid;
+    sim.fluid_grid.for_each_neighbour(x, &f.pos, |b, _r, r2| {
+        let vw = f.vol[b] * w(r2.sqrt());
+        phi += vw;
+        pw += f.pres[b] * vw;
+    });
+    (phi.to_f64(), pw.to_f64())
+}
+
+/// Free-surface height (m) above horizontal position `at` (x in 2D, (x, y) in 3D).
+pub fn surface_elevation<T: Real, const D: usize>(sim: &Simulation<T, D>, at: &[f64]) -> f64 {
+    with_kernel(sim, |w| {
+        let dp = sim.params.dp;
+        let top = sim.params.domain_max[D - 1].to_f64();
+        let bottom = sim.params.domain_min[D - 1].to_f64();
+        let point = |z: f64| {
+            let mut x = Vector::<T, D>::zeros();
+            for d in 0..D - 1 {
+                x[d] = T::of(at.get(d).copied().unwrap_or(0.0));
+            }
+            x[D - 1] = T::of(z);
+            x
+        };
+        let phi = |z: f64| sums(sim, w, &point(z)).0;
+        let step = 0.5 * dp;
+        let mut hi = top;
+        let mut z = top;
+        while z > bottom {
+            if phi(z) >= 0.5 {
+                // Crossing between z and hi: bisect.
+                let (mut lo, mut up) = (z, hi);
+                while up - lo > 1e-3 * dp {
+                    let mid = 0.5 * (lo + up);
+                    if phi(mid) >= 0.5 {
+                        lo = mid;
+                    } else {
+                        up = mid;
+                    }
+                }
+                return 0.5 * (lo + up);
+            }
+            hi = z;
+            z -= step;
+        }
+        f64::NAN
+    })
+}
+
+/// Pressure (Pa) at a point, Shepard-interpolated.
+pub fn pressure_at<T: Real, const D: usize>(sim: &Simulation<T, D>, at: &[f64]) -> f64 {
+    with_kernel(sim, |w| {
+        let x = Vector::<T, D>::from_fn(|d, _| T::of(at.get(d).copied().unwrap_or(0.0)));
+        let (phi, pw) = sums(sim, w, &x);
+        if phi < 0.1 { f64::NAN } else { pw / phi }
+    })
+}

@@ -1,0 +1,1230 @@
+//! From the parse tree to a checked `Scene`: statement semantics, defaults, geometry checks.
+
+use crate::Rule;
+use crate::error::{Result, ScenarioError};
+use crate::eval::{Env, eval};
+use crate::files::{read_esri_ascii, read_transect, read_xyz};
+use crate::units::{self, Dim, NONE, Quantity, describe};
+use pest::iterators::Pair;
+use slidewave_core::kernel::KernelKind;
+use slidewave_core::scene::{
+    Aabb, FluidMaterial, FluidRegion, Gauge, Numerics, OutputSettings, Profile, RegionShape, Scene,
+    SceneError, Wall, WallModel,
+};
+use std::collections::HashMap;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+/// Default water when a scenario uses `water level` without declaring a material.
+pub const DEFAULT_WATER: (f64, f64) = (1000.0, 1.0e-3);
+/// Default gravity (m/s2).
+pub const DEFAULT_GRAVITY: f64 = 9.81;
+/// Fewest particles a slide must have across its thinnest extent.
+pub const MIN_PARTICLES_ACROSS: f64 = 4.0;
+
+/// Options of a compilation.
+#[derive(Clone, Debug)]
+pub struct CompileOptions {
+    /// Directory that file names in the scenario are relative to.
+    pub base_dir: PathBuf,
+    /// Spacing that replaces the scenario's (m).
+    pub spacing: Option<f64>,
+    /// Largest particle count accepted.
+    pub max_particles: u64,
+}
+
+impl Default for CompileOptions {
+    fn default() -> Self {
+        CompileOptions {
+            base_dir: PathBuf::from("."),
+            spacing: None,
+            max_particles: 20_000_000,
+        }
+    }
+}
+
+/// A compiled scenario.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// The scene for the core.
+    pub scene: Scene,
+    /// Precision the scenario asks for ("f32" or "f64"), if it says.
+    pub precision: Option<String>,
+    /// Defaults that were applied, for `check` to show.
+    pub defaults: Vec<String>,
+}
+
+struct Ctx<'s> {
+    src: &'s str,
+    env: Env,
+    seen: HashMap<&'static str, Range<usize>>,
+    opts: &'s CompileOptions,
+}
+
+/// Iterator over the children of a pair, keyword tokens skipped.
+type KidsIter<'i> =
+    std::iter::Filter<pest::iterators::Pairs<'i, Rule>, fn(&Pair<'i, Rule>) -> bool>;
+
+/// Children of a pair without the keyword tokens (rules `k_*`).
+trait Kids<'i> {
+    fn kids(self) -> KidsIter<'i>;
+}
+
+impl<'i> Kids<'i> for Pair<'i, Rule> {
+    fn kids(self) -> KidsIter<'i> {
+        fn not_keyword(p: &Pair<'_, Rule>) -> bool {
+            !format!("{:?}", p.as_rule()).starts_with("k_")
+        }
+        self.into_inner()
+            .filter(not_keyword as fn(&Pair<'i, Rule>) -> bool)
+    }
+}
+
+fn span(p: &Pair<Rule>) -> Range<usize> {
+    p.as_span().start()..p.as_span().end()
+}
+
+impl<'s> Ctx<'s> {
+    fn err<T>(
+        &self,
+        sp: Range<usize>,
+        msg: impl Into<String>,
+        help: impl Into<String>,
+    ) -> Result<T> {
+        Err(ScenarioError::at(self.src, sp, msg, Some(help.into())))
+    }
+
+    fn once(&mut self, key: &'static str, p: &Pair<Rule>) -> Result<()> {
+        if let Some(prev) = self.seen.get(key) {
+            let (l, c) = crate::error::line_col(self.src, prev.start);
+            return self.err(
+                span(p),
+                format!("`{key}` is given twice"),
+                format!("the first is at line {l}, column {c}; keep one"),
+            );
+        }
+        self.seen.insert(key, span(p));
+        Ok(())
+    }
+
+    fn value(&self, p: Pair<Rule>) -> Result<Quantity> {
+        eval(self.src, &self.env, p)
+    }
+
+    fn expect(&self, p: Pair<Rule>, dim: Dim, what: &str, example: &str) -> Result<f64> {
+        let sp = span(&p);
+        let q = self.value(p)?;
+        if q.dim != dim {
+            return self.err(
+                sp,
+                format!("{what} needs {}, got {}", describe(dim), describe(q.dim)),
+                format!("for example `{example}`"),
+            );
+        }
+        Ok(q.value)
+    }
+
+    fn positive(&self, p: Pair<Rule>, dim: Dim, what: &str, example: &str) -> Result<f64> {
+        let sp = span(&p);
+        let v = self.expect(p, dim, what, example)?;
+        if v <= 0.0 {
+            return self.err(
+                sp,
+                format!("{what} must be positive, got {v}"),
+                format!("for example `{example}`"),
+            );
+        }
+        Ok(v)
+    }
+
+    /// A point: lengths, or plain numbers read as metres.
+    fn point(&self, p: Pair<Rule>, n: usize) -> Result<Vec<f64>> {
+        let sp = span(&p);
+        let mut out = Vec::new();
+        for e in p.kids() {
+            let esp = span(&e);
+            let q = self.value(e)?;
+            if q.dim != units::LENGTH && q.dim != NONE {
+                return self.err(
+                    esp,
+                    format!("a coordinate needs a length, got {}", describe(q.dim)),
+                    "write metres, e.g. (1.5, 0.2) or (1.5 m, 20 cm)",
+                );
+            }
+            out.push(q.value);
+        }
+        if out.len() != n {
+            return self.err(
+                sp,
+                format!(
+                    "this point has {} coordinates; a {n}D scene needs {n}",
+                    out.len()
+                ),
+                if n == 2 {
+                    "write (x, z)"
+                } else {
+                    "write (x, y, z)"
+                },
+            );
+        }
+        Ok(out)
+    }
+
+    fn points2(&self, it: impl Iterator<Item = Pair<'s, Rule>>) -> Result<Vec<[f64; 2]>> {
+        it.map(|p| self.point(p, 2).map(|v| [v[0], v[1]])).collect()
+    }
+}
+
+/// A `water level` statement: level, the material named with `of`, and its span.
+type WaterLevel = (f64, Option<(String, Range<usize>)>, Range<usize>);
+
+struct Material {
+    fluid: FluidMaterial,
+    span: Range<usize>,
+}
+
+/// Compiles a parsed `file` into a scenario.
+pub fn compile(src: &str, file: Pair<Rule>, opts: &CompileOptions) -> Result<Scenario> {
+    let mut cx = Ctx {
+        src,
+        env: Env::new(),
+        seen: HashMap::new(),
+        opts,
+    };
+    let mut defaults = Vec::new();
+    let mut name = None;
+    let mut dimension: Option<(usize, Range<usize>)> = None;
+    let mut precision = None;
+    let mut spacing: Option<(f64, Range<usize>)> = None;
+    let mut duration = None;
+    let mut gravity = None;
+    let mut numerics = Numerics::default();
+    let mut output = OutputSettings::default();
+    let mut domain: Option<(Aabb, Vec<String>, Range<usize>)> = None;
+    let mut beds: Vec<(Wall, Range<usize>)> = Vec::new();
+    let mut materials: Vec<Material> = Vec::new();
+    let mut slides: Vec<(String, RegionShape, Range<usize>)> = Vec::new();
+    // (level, material named with `of`, statement span)
+    let mut water: Option<WaterLevel> = None;
+    // Gauges are resolved after the dimension is known.
+    let mut gauge_stmts = Vec::new();
+    let mut profile_stmts = Vec::new();
+
+    let dim_of = |d: &Option<(usize, Range<usize>)>, cx: &Ctx, p: &Pair<Rule>| -> Result<usize> {
+        match d {
+            Some((d, _)) => Ok(*d),
+            None => cx.err(
+                span(p),
+                "this statement needs the dimension first",
+                "put `dimension 2` or `dimension 3` near the top",
+            ),
+        }
+    };
+
+    for st in file.kids() {
+        let sp = span(&st);
+        let rule = st.as_rule();
+        let st_for_err = st.clone();
+        let mut it = st.kids();
+        let mut next = || it.next();
+        match rule {
+            Rule::EOI => {}
+            Rule::scenario_st => {
+                cx.once("scenario", &st_for_err)?;
+                let s = next()
+                    .and_then(|s| s.kids().next())
+                    .map(|t| t.as_str().to_string())
+                    .unwrap_or_default();
+                if s.trim().is_empty() {
+                    return cx.err(
+                        sp,
+                        "the scenario name is empty",
+                        "write `scenario \"my-site\"`",
+                    );
+                }
+                name = Some(s);
+            }
+            Rule::dimension_st => {
+                cx.once("dimension", &st_for_err)?;
+                let p = next()
+                    .ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing value", None))?;
+                let psp = span(&p);
+                let v = cx.expect(p, NONE, "dimension", "dimension 2")?;
+                if v != 2.0 && v != 3.0 {
+                    return cx.err(
+                        psp,
+                        format!("dimension must be 2 or 3, got {v}"),
+                        "write `dimension 2` or `dimension 3`",
+                    );
+                }
+                dimension = Some((v as usize, sp));
+            }
+            Rule::precision_st => {
+                cx.once("precision", &st_for_err)?;
+                let p = next()
+                    .map(|p| (p.as_str().to_string(), span(&p)))
+                    .unwrap_or_default();
+                if p.0 != "f32" && p.0 != "f64" {
+                    return cx.err(
+                        p.1,
+                        format!("unknown precision `{}`", p.0),
+                        "write `precision f32` or `precision f64`",
+                    );
+                }
+                precision = Some(p.0);
+            }
+            Rule::spacing_st => {
+                cx.once("spacing", &st_for_err)?;
+                let p = next()
+                    .ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing value", None))?;
+                spacing = Some((
+                    cx.positive(p, units::LENGTH, "spacing", "spacing 0.01 m")?,
+                    sp,
+                ));
+            }
+            Rule::duration_st => {
+                cx.once("duration", &st_for_err)?;
+                let p = next()
+                    .ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing value", None))?;
+                duration = Some(cx.positive(p, units::TIME, "duration", "duration 1.5 s")?);
+            }
+            Rule::gravity_st => {
+                cx.once("gravity", &st_for_err)?;
+                let p = next()
+                    .ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing value", None))?;
+                let psp = span(&p);
+                let g = cx.expect(p, units::ACCELERATION, "gravity", "gravity 9.81 m/s2")?;
+                if g < 0.0 {
+                    return cx.err(
+                        psp,
+                        "gravity is the magnitude (it acts downwards)",
+                        "write a non-negative value, e.g. `gravity 9.81 m/s2`",
+                    );
+                }
+                gravity = Some(g);
+            }
+            Rule::kernel_st => {
+                cx.once("kernel", &st_for_err)?;
+                let p = next()
+                    .map(|p| (p.as_str().to_string(), span(&p)))
+                    .unwrap_or_default();
+                numerics.kernel = match p.0.as_str() {
+                    "wendland" | "wendland_c2" => KernelKind::WendlandC2,
+                    "cubic" | "cubic_spline" => KernelKind::CubicSpline,
+                    _ => {
+                        return cx.err(
+                            p.1,
+                            format!("unknown kernel `{}`", p.0),
+                            "kernels: wendland, cubic",
+                        );
+                    }
+                };
+            }
+            Rule::smoothing_st => {
+                cx.once("smoothing", &st_for_err)?;
+                let p = next()
+                    .ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing value", None))?;
+                let psp = span(&p);
+                let v = cx.positive(p, NONE, "smoothing (h / spacing)", "smoothing 1.5")?;
+                if !(1.0..=3.0).contains(&v) {
+                    return cx.err(
+                        psp,
+                        format!("smoothing h/dp = {v} is outside 1 to 3"),
+                        "1.5 is the default; 1.2 to 2 are usual",
+                    );
+                }
+                numerics.h_over_dp = v;
+            }
+            Rule::output_st => {
+                let kind = next()
+                    .map(|k| k.as_str().trim().to_string())
+                    .unwrap_or_default();
+                let p = next()
+                    .ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing value", None))?;
+                let v = cx.positive(
+                    p,
+                    units::TIME,
+                    "the output interval",
+                    "output vtk every 0.05 s",
+                )?;
+                if kind == "vtk" {
+                    cx.once("output vtk", &st_for_err)?;
+                    output.vtk_every = Some(v);
+                } else {
+                    cx.once("output gauges", &st_for_err)?;
+                    output.gauge_every = Some(v);
+                }
+            }
+            Rule::let_st => {
+                let id = next()
+                    .ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing name", None))?;
+                let p = next()
+                    .ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing value", None))?;
+                if cx.env.contains_key(id.as_str()) {
+                    return cx.err(
+                        span(&id),
+                        format!("`{}` is already defined", id.as_str()),
+                        "use another name; names cannot be redefined",
+                    );
+                }
+                let q = cx.value(p)?;
+                cx.env.insert(id.as_str().to_string(), q);
+            }
+            Rule::domain_st => {
+                cx.once("domain", &st_for_err)?;
+                let d = dim_of(&dimension, &cx, &st_for_err)?;
+                let a = cx.point(
+                    next().ok_or_else(|| {
+                        ScenarioError::at(src, sp.clone(), "missing corner", None)
+                    })?,
+                    d,
+                )?;
+                let b = cx.point(
+                    next().ok_or_else(|| {
+                        ScenarioError::at(src, sp.clone(), "missing corner", None)
+                    })?,
+                    d,
+                )?;
+                if (0..d).any(|k| a[k] >= b[k]) {
+                    return cx.err(
+                        sp,
+                        "the domain's first corner must be below the second on every axis",
+                        "write the lower-left corner first: domain (0, 0) (4, 1.5)",
+                    );
+                }
+                let mut sides = Vec::new();
+                if let Some(w) = next() {
+                    for s in w.kids() {
+                        let side = s.as_str().trim().to_string();
+                        if d == 2 && (side == "front" || side == "back") {
+                            return cx.err(
+                                span(&s),
+                                "front and back walls exist only in 3D",
+                                "2D sides: left, right, bottom, top",
+                            );
+                        }
+                        sides.push(side);
+                    }
+                }
+                domain = Some((Aabb::new(&a, &b), sides, sp));
+            }
+            Rule::bathymetry_st => {
+                let d = dim_of(&dimension, &cx, &st_for_err)?;
+                let what = next().ok_or_else(|| {
+                    ScenarioError::at(src, sp.clone(), "missing bathymetry", None)
+                })?;
+                let wall = match what.as_rule() {
+                    Rule::polyline => {
+                        if d != 2 {
+                            return cx.err(
+                                span(&what),
+                                "a polyline bathymetry is 2D",
+                                "in 3D read a grid: bathymetry from \"site.asc\"",
+                            );
+                        }
+                        let pts = cx.points2(what.kids())?;
+                        if pts.len() < 2 {
+                            return cx.err(
+                                sp,
+                                "a polyline needs at least two points",
+                                "bathymetry polyline (0, 1) (4, 0)",
+                            );
+                        }
+                        Wall::Polyline(pts)
+                    }
+                    _ => {
+                        let s = what.kids().next().ok_or_else(|| {
+                            ScenarioError::at(src, sp.clone(), "missing file name", None)
+                        })?;
+                        let ssp = span(&s);
+                        let fname = s
+                            .kids()
+                            .next()
+                            .map(|t| t.as_str().to_string())
+                            .unwrap_or_default();
+                        read_bathymetry(&cx, &fname, d, ssp)?
+                    }
+                };
+                beds.push((wall, sp));
+            }
+            Rule::water_st => {
+                cx.once("water", &st_for_err)?;
+                let p = next()
+                    .ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing level", None))?;
+                let level = cx.expect(p, units::LENGTH, "the water level", "water level 1.0 m")?;
+                let mat = next()
+                    .and_then(|m| m.kids().next())
+                    .map(|m| (m.as_str().to_string(), span(&m)));
+                water = Some((level, mat, sp));
+            }
+            Rule::material_st => {
+                let id = next()
+                    .ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing name", None))?;
+                if materials.iter().any(|m| m.fluid.name == id.as_str()) {
+                    return cx.err(
+                        span(&id),
+                        format!("material `{}` is defined twice", id.as_str()),
+                        "give each material its own name",
+                    );
+                }
+                let kind = next()
+                    .map(|k| (k.as_str().trim().to_string(), span(&k)))
+                    .unwrap_or_default();
+                if kind.0 != "newtonian" {
+                    return cx.err(kind.1, format!("`{}` materials are not available in this version", kind.0), "only newtonian fluids run today; bingham soil and rigid slides are being added");
+                }
+                let (mut density, mut viscosity) = (None, None);
+                for prop in it.by_ref() {
+                    let mut pi = prop.clone().kids();
+                    let key = pi
+                        .next()
+                        .map(|k| k.as_str().to_string())
+                        .unwrap_or_default();
+                    let val = pi.next().ok_or_else(|| {
+                        ScenarioError::at(src, span(&prop), "missing value", None)
+                    })?;
+                    match key.as_str() {
+                        "density" => {
+                            density = Some(cx.positive(
+                                val,
+                                units::DENSITY,
+                                "density",
+                                "density 1000 kg/m3",
+                            )?)
+                        }
+                        "viscosity" => {
+                            let vsp = span(&val);
+                            let v = cx.expect(
+                                val,
+                                units::VISCOSITY,
+                                "viscosity",
+                                "viscosity 1.0e-3 Pa.s",
+                            )?;
+                            if v < 0.0 {
+                                return cx.err(
+                                    vsp,
+                                    "viscosity cannot be negative",
+                                    "viscosity 1.0e-3 Pa.s",
+                                );
+                            }
+                            viscosity = Some(v);
+                        }
+                        other => {
+                            return cx.err(
+                                span(&prop),
+                                format!("unknown property `{other}` of a newtonian material"),
+                                "properties: density, viscosity",
+                            );
+                        }
+                    }
+                }
+                let density =
+                    match density {
+                        Some(d) => d,
+                        None => return cx.err(
+                            sp,
+                            "a material needs a density",
+                            "material water { newtonian density 1000 kg/m3 viscosity 1e-3 Pa.s }",
+                        ),
+                    };
+                materials.push(Material {
+                    fluid: FluidMaterial {
+                        name: id.as_str().to_string(),
+                        density,
+                        viscosity: viscosity.unwrap_or(0.0),
+                    },
+                    span: sp,
+                });
+            }
+            Rule::region_st => {
+                let d = dim_of(&dimension, &cx, &st_for_err)?;
+                let mat = next()
+                    .ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing material", None))?;
+                let shape = next()
+                    .and_then(|s| s.kids().next())
+                    .ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing shape", None))?;
+                let shape = region_shape(&cx, shape, d)?;
+                slides.push((mat.as_str().to_string(), shape, sp));
+            }
+            Rule::gauge_st => gauge_stmts.push(st_for_err),
+            Rule::profile_st => profile_stmts.push(st_for_err),
+            Rule::set_st => {
+                let key = next()
+                    .map(|k| (k.as_str().to_string(), span(&k)))
+                    .unwrap_or_default();
+                let val = next()
+                    .ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing value", None))?;
+                set(&mut cx, &mut numerics, key, val)?;
+            }
+            _ => {
+                return cx.err(
+                    sp,
+                    "unexpected statement",
+                    "see the scenario reference in README.md",
+                );
+            }
+        }
+    }
+
+    // Required statements.
+    let whole = 0..src.len().min(1);
+    let dim = match dimension {
+        Some((d, _)) => d,
+        None => {
+            return cx.err(
+                whole,
+                "the scenario does not say its dimension",
+                "add `dimension 2` or `dimension 3`",
+            );
+        }
+    };
+    let (mut dp, dp_span) = match spacing {
+        Some(s) => s,
+        None => {
+            return cx.err(
+                whole,
+                "the scenario has no particle spacing",
+                "add e.g. `spacing 0.01 m`",
+            );
+        }
+    };
+    if let Some(s) = opts.spacing {
+        dp = s;
+    }
+    let duration = match duration {
+        Some(d) => d,
+        None => {
+            return cx.err(
+                whole,
+                "the scenario has no duration",
+                "add e.g. `duration 1.5 s`",
+            );
+        }
+    };
+    let (domain, sides, domain_span) = match domain {
+        Some(d) => d,
+        None => {
+            return cx.err(
+                whole,
+                "the scenario has no domain",
+                "add e.g. `domain (0, 0) (4, 1.5) walls left right bottom`",
+            );
+        }
+    };
+    let g = gravity.unwrap_or_else(|| {
+        defaults.push(format!("gravity {DEFAULT_GRAVITY} m/s2"));
+        DEFAULT_GRAVITY
+    });
+    let mut gvec = vec![0.0; dim];
+    gvec[dim - 1] = -g;
+
+    // Materials: the fluids in order; water defaults to plain water.
+    let mut fluids: Vec<FluidMaterial> = materials.iter().map(|m| m.fluid.clone()).collect();
+    let find = |fluids: &[FluidMaterial], name: &str| fluids.iter().position(|f| f.name == name);
+    let mut regions = Vec::new();
+    for (mat, shape, sp) in &slides {
+        let m = match find(&fluids, mat) {
+            Some(m) => m,
+            None => {
+                let known: Vec<&str> = fluids.iter().map(|f| f.name.as_str()).collect();
+                return cx.err(
+                    sp.clone(),
+                    format!("undefined material `{mat}`"),
+                    if known.is_empty() {
+                        "define it with `material NAME { newtonian density ... }` first".to_string()
+                    } else {
+                        format!("materials: {}", known.join(", "))
+                    },
+                );
+            }
+        };
+        regions.push(FluidRegion {
+            material: m,
+            shape: shape.clone(),
+        });
+    }
+    if let Some((level, mat, sp)) = &water {
+        let m = match mat {
+            Some((name, msp)) => match find(&fluids, name) {
+                Some(m) => m,
+                None => {
+                    return cx.err(
+                        msp.clone(),
+                        format!("undefined material `{name}`"),
+                        "define it with `material NAME { newtonian density ... }`",
+                    );
+                }
+            },
+            None => match find(&fluids, "water") {
+                Some(m) => m,
+                None => {
+                    defaults.push(format!(
+                        "material water {{ newtonian density {} kg/m3 viscosity {} Pa.s }}",
+                        DEFAULT_WATER.0, DEFAULT_WATER.1
+                    ));
+                    fluids.push(FluidMaterial {
+                        name: "water".into(),
+                        density: DEFAULT_WATER.0,
+                        viscosity: DEFAULT_WATER.1,
+                    });
+                    fluids.len() - 1
+                }
+            },
+        };
+        if *level <= domain.min[dim - 1] {
+            return cx.err(
+                sp.clone(),
+                "the water level is at or below the bottom of the domain",
+                "raise the level or lower the domain",
+            );
+        }
+        regions.push(FluidRegion {
+            material: m,
+            shape: RegionShape::BelowLevel(*level),
+        });
+    }
+    if regions.is_empty() {
+        return cx.err(
+            whole,
+            "the scenario has no fluid",
+            "add `water level ...` or a `region MATERIAL SHAPE`",
+        );
+    }
+    for m in &materials {
+        if !regions
+            .iter()
+            .any(|r| fluids[r.material].name == m.fluid.name)
+        {
+            defaults.push(format!(
+                "note: material {} is defined but not used",
+                m.fluid.name
+            ));
+            let _ = &m.span;
+        }
+    }
+
+    // Walls: domain sides as solid boxes outside the domain, then the bathymetry.
+    let thick = 4.0 * dp;
+    let mut walls = Vec::new();
+    for side in &sides {
+        let mut lo: Vec<f64> = domain.min.iter().map(|v| v - thick).collect();
+        let mut hi: Vec<f64> = domain.max.iter().map(|v| v + thick).collect();
+        let (axis, upper) = match side.as_str() {
+            "left" => (0, false),
+            "right" => (0, true),
+            "front" => (1, false),
+            "back" => (1, true),
+            "bottom" => (dim - 1, false),
+            _ => (dim - 1, true),
+        };
+        if upper {
+            lo[axis] = domain.max[axis];
+        } else {
+            hi[axis] = domain.min[axis];
+        }
+        walls.push(Wall::Box(Aabb::new(&lo, &hi)));
+    }
+    walls.extend(beds.iter().map(|(w, _)| w.clone()));
+
+    // Regions inside the domain, slides resolved and not overlapping.
+    for (k, (_, shape, sp)) in slides.iter().enumerate() {
+        let b = shape.bounds(&domain);
+        let tol = 1e-9 * (1.0 + domain.len(0).abs());
+        if (0..dim).any(|d| b.min[d] < domain.min[d] - tol || b.max[d] > domain.max[d] + tol) {
+            return cx.err(
+                sp.clone(),
+                "this region reaches outside the domain",
+                format!("the domain is {:?} to {:?} m", domain.min, domain.max),
+            );
+        }
+        let thinnest = (0..dim).map(|d| b.len(d)).fold(f64::INFINITY, f64::min);
+        if thinnest / dp < MIN_PARTICLES_ACROSS {
+            return cx.err(sp.clone(), format!("the spacing is too coarse for this region: {:.1} particles across its thinnest extent ({thinnest} m)", thinnest / dp), format!("use spacing {:.4} m or finer (at least {MIN_PARTICLES_ACROSS} particles across)", thinnest / MIN_PARTICLES_ACROSS));
+        }
+        for (other, oshape, osp) in slides.iter().take(k) {
+            if overlap(shape, oshape, &domain, dp, dim) {
+                let (l, c) = crate::error::line_col(src, osp.start);
+                return cx.err(
+                    sp.clone(),
+                    format!("this region overlaps the region of `{other}` at line {l}, column {c}"),
+                    "regions must not overlap; move or shrink one",
+                );
+            }
+        }
+    }
+
+    // Gauges and profiles.
+    for st in gauge_stmts {
+        let sp = span(&st);
+        let mut it = st.kids();
+        let kind = it
+            .next()
+            .map(|k| k.as_str().trim().to_string())
+            .unwrap_or_default();
+        let at = it
+            .next()
+            .ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing position", None))?;
+        let pos = match at.as_rule() {
+            Rule::x_eq => {
+                if dim != 2 || kind != "surface" {
+                    return cx.err(
+                        span(&at),
+                        "`at x = ...` is for surface gauges in 2D",
+                        if dim == 3 {
+                            "in 3D write `gauge surface at (x, y)`"
+                        } else {
+                            "a pressure gauge needs a point: `gauge pressure at (x, z)`"
+                        },
+                    );
+                }
+                let e = at
+                    .kids()
+                    .next()
+                    .ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing x", None))?;
+                vec![cx.expect(
+                    e,
+                    units::LENGTH,
+                    "the gauge position",
+                    "gauge surface at x = 1.5 m",
+                )?]
+            }
+            _ => {
+                let n = if kind == "surface" { dim - 1 } else { dim };
+                cx.point(at, n)?
+            }
+        };
+        let inside = pos
+            .iter()
+            .enumerate()
+            .all(|(d, v)| *v >= domain.min[d] && *v <= domain.max[d]);
+        if !inside {
+            return cx.err(
+                sp,
+                "this gauge is outside the domain",
+                format!("the domain is {:?} to {:?} m", domain.min, domain.max),
+            );
+        }
+        output.gauges.push(if kind == "surface" {
+            Gauge::Surface(pos)
+        } else {
+            Gauge::Pressure(pos)
+        });
+    }
+    for st in profile_stmts {
+        let sp = span(&st);
+        let mut from = None;
+        let mut to = None;
+        let mut y = 0.0;
+        let mut points = None;
+        let mut times = Vec::new();
+        for (k, p) in st.kids().enumerate() {
+            match (k, p.as_rule()) {
+                (_, Rule::y_eq) => {
+                    let e = p
+                        .kids()
+                        .next()
+                        .ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing y", None))?;
+                    y = cx.expect(e, units::LENGTH, "the profile's y", "y = 0.2 m")?;
+                }
+                (0, _) => {
+                    from =
+                        Some(cx.expect(p, units::LENGTH, "the profile start", "from x = 0.5 m")?)
+                }
+                (1, _) => to = Some(cx.expect(p, units::LENGTH, "the profile end", "to 4.0 m")?),
+                (_, _) if points.is_none() => {
+                    let psp = span(&p);
+                    let n = cx.expect(p, NONE, "the number of points", "points 40")?;
+                    if !(2.0..=100_000.0).contains(&n) || n.fract() != 0.0 {
+                        return cx.err(
+                            psp,
+                            format!("points must be a whole number from 2 to 100000, got {n}"),
+                            "points 40",
+                        );
+                    }
+                    points = Some(n as usize);
+                }
+                _ => {
+                    let psp = span(&p);
+                    let t = cx.expect(p, units::TIME, "a profile time", "at t = 0.5 s, 1.0 s")?;
+                    if t < 0.0 || t > duration {
+                        return cx.err(
+                            psp,
+                            format!("profile time {t} s is outside the run (0 to {duration} s)"),
+                            "pick times within the duration",
+                        );
+                    }
+                    times.push(t);
+                }
+            }
+        }
+        let (from, to, points) = match (from, to, points) {
+            (Some(a), Some(b), Some(n)) => (a, b, n),
+            _ => {
+                return cx.err(
+                    sp,
+                    "incomplete profile",
+                    "profile surface from x = 0.5 m to 4.0 m points 40 at t = 0.5 s",
+                );
+            }
+        };
+        if from >= to || from < domain.min[0] || to > domain.max[0] {
+            return cx.err(
+                sp,
+                "the profile's x range must be increasing and inside the domain",
+                format!(
+                    "the domain spans x = {} to {} m",
+                    domain.min[0], domain.max[0]
+                ),
+            );
+        }
+        output.profiles.push(Profile {
+            from,
+            to,
+            points,
+            y,
+            times,
+        });
+    }
+
+    numerics.max_particles = opts.max_particles;
+    let scene = Scene {
+        name: name.unwrap_or_else(|| "scenario".into()),
+        dimension: dim,
+        spacing: dp,
+        duration,
+        gravity: gvec,
+        domain: domain.clone(),
+        periodic: vec![false; dim],
+        fluids,
+        regions,
+        walls,
+        numerics,
+        output,
+    };
+    match scene.validate() {
+        Ok(()) => {}
+        Err(SceneError::TooManyParticles { estimate, limit }) => {
+            return cx.err(dp_span, format!("about {estimate} particles at this spacing, above the limit of {limit}"), format!("use a coarser spacing (each doubling divides the count by {}) or raise --max-particles", 1 << dim));
+        }
+        Err(e) => {
+            return cx.err(
+                domain_span,
+                format!("the scene is not valid: {e}"),
+                "check the values above",
+            );
+        }
+    }
+    Ok(Scenario {
+        scene,
+        precision,
+        defaults,
+    })
+}
+
+fn region_shape(cx: &Ctx, p: Pair<Rule>, dim: usize) -> Result<RegionShape> {
+    let sp = span(&p);
+    let rule = p.as_rule();
+    let want = |d: usize, name: &str| -> Result<()> {
+        if d == dim {
+            Ok(())
+        } else {
+            cx.err(
+                sp.clone(),
+                format!("a {name} is a {d}D shape; this scenario is {dim}D"),
+                if dim == 2 {
+                    "2D shapes: box, triangle, polygon, circle"
+                } else {
+                    "3D shapes: box, ellipsoid, extrude polygon"
+                },
+            )
+        }
+    };
+    let mut it = p.kids();
+    Ok(match rule {
+        Rule::box_shape => {
+            let a = cx.point(
+                it.next()
+                    .ok_or_else(|| ScenarioError::at(cx.src, sp.clone(), "missing corner", None))?,
+                dim,
+            )?;
+            let b = cx.point(
+                it.next()
+                    .ok_or_else(|| ScenarioError::at(cx.src, sp.clone(), "missing corner", None))?,
+                dim,
+            )?;
+            if (0..dim).any(|k| a[k] >= b[k]) {
+                return cx.err(
+                    sp,
+                    "a box's first corner must be below the second on every axis",
+                    "box (0, 0) (1, 2)",
+                );
+            }
+            RegionShape::Box(Aabb::new(&a, &b))
+        }
+        Rule::triangle_shape | Rule::polygon_shape => {
+            want(
+                2,
+                if rule == Rule::triangle_shape {
+                    "triangle"
+                } else {
+                    "polygon"
+                },
+            )?;
+            let pts = cx.points2(it)?;
+            if pts.len() < 3 {
+                return cx.err(
+                    sp,
+                    "a polygon needs at least three points",
+                    "polygon (0, 0) (1, 0) (0, 1)",
+                );
+            }
+            RegionShape::Polygon(pts)
+        }
+        Rule::circle_shape => {
+            want(2, "circle")?;
+            let c = cx.point(
+                it.next()
+                    .ok_or_else(|| ScenarioError::at(cx.src, sp.clone(), "missing centre", None))?,
+                2,
+            )?;
+            let r = cx.positive(
+                it.next()
+                    .ok_or_else(|| ScenarioError::at(cx.src, sp.clone(), "missing radius", None))?,
+                units::LENGTH,
+                "the radius",
+                "radius 0.2 m",
+            )?;
+            RegionShape::Circle {
+                centre: [c[0], c[1]],
+                radius: r,
+            }
+        }
+        Rule::ellipsoid_shape => {
+            want(3, "ellipsoid")?;
+            let c = cx.point(
+                it.next()
+                    .ok_or_else(|| ScenarioError::at(cx.src, sp.clone(), "missing centre", None))?,
+                3,
+            )?;
+            let a_pair = it
+                .next()
+                .ok_or_else(|| ScenarioError::at(cx.src, sp.clone(), "missing semi-axes", None))?;
+            let asp = span(&a_pair);
+            let a = cx.point(a_pair, 3)?;
+            if a.iter().any(|v| *v <= 0.0) {
+                return cx.err(
+                    asp,
+                    "semi-axes must be positive",
+                    "semi_axes (0.2, 0.3, 0.05)",
+                );
+            }
+            RegionShape::Ellipsoid {
+                centre: [c[0], c[1], c[2]],
+                semi_axes: [a[0], a[1], a[2]],
+            }
+        }
+        _ => {
+            want(3, "extruded polygon")?;
+            let all: Vec<Pair<Rule>> = it.collect();
+            if all.len() < 5 {
+                return cx.err(
+                    sp,
+                    "an extruded polygon needs at least three points and a y range",
+                    "extrude polygon (0, 0) (1, 0) (0, 1) from y = 0 m to 0.5 m",
+                );
+            }
+            let n = all.len();
+            let poly = cx.points2(all[..n - 2].iter().cloned())?;
+            let y0 = cx.expect(
+                all[n - 2].clone(),
+                units::LENGTH,
+                "the start of the y range",
+                "from y = 0 m",
+            )?;
+            let y1 = cx.expect(
+                all[n - 1].clone(),
+                units::LENGTH,
+                "the end of the y range",
+                "to 0.5 m",
+            )?;
+            if y0 >= y1 {
+                return cx.err(sp, "the y range must increase", "from y = 0 m to 0.5 m");
+            }
+            RegionShape::ExtrudedPolygon {
+                polygon: poly,
+                y: [y0, y1],
+            }
+        }
+    })
+}
+
+fn overlap(a: &RegionShape, b: &RegionShape, domain: &Aabb, dp: f64, dim: usize) -> bool {
+    let (ba, bb) = (a.bounds(domain), b.bounds(domain));
+    let lo: Vec<f64> = (0..dim).map(|d| ba.min[d].max(bb.min[d])).collect();
+    let hi: Vec<f64> = (0..dim).map(|d| ba.max[d].min(bb.max[d])).collect();
+    if (0..dim).any(|d| lo[d] >= hi[d]) {
+        return false;
+    }
+    // Sample the common box at half a spacing (at most 64 per axis): regions that share less
+    // than that do not share a particle.
+    let n: Vec<usize> = (0..dim)
+        .map(|d| (((hi[d] - lo[d]) / (0.5 * dp)).ceil() as usize).clamp(1, 64))
+        .collect();
+    let total: usize = n.iter().product();
+    (0..total).any(|k| {
+        let mut rem = k;
+        let p: Vec<f64> = (0..dim)
+            .map(|d| {
+                let i = rem % n[d];
+                rem /= n[d];
+                lo[d] + (i as f64 + 0.5) * (hi[d] - lo[d]) / n[d] as f64
+            })
+            .collect();
+        a.contains(&p) && b.contains(&p)
+    })
+}
+
+fn read_bathymetry(cx: &Ctx, fname: &str, dim: usize, sp: Range<usize>) -> Result<Wall> {
+    let path: PathBuf = if Path::new(fname).is_absolute() {
+        PathBuf::from(fname)
+    } else {
+        cx.opts.base_dir.join(fname)
+    };
+    let meta = std::fs::metadata(&path).map_err(|e| {
+        ScenarioError::at(
+            cx.src,
+            sp.clone(),
+            format!("cannot read `{}`: {e}", path.display()),
+            Some("file names are relative to the scenario file's folder".into()),
+        )
+    })?;
+    if meta.len() > 2_000_000_000 {
+        return cx.err(
+            sp,
+            format!("`{}` is larger than 2 GB", path.display()),
+            "crop the bathymetry to the domain first",
+        );
+    }
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        ScenarioError::at(
+            cx.src,
+            sp.clone(),
+            format!("cannot read `{}` as text: {e}", path.display()),
+            Some("bathymetry files are plain text (CSV or ESRI ASCII grid)".into()),
+        )
+    })?;
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    let bad = |m: String| {
+        ScenarioError::at(
+            cx.src,
+            sp.clone(),
+            format!("in `{}`: {m}", path.display()),
+            Some(if dim == 2 {
+                "a 2D transect is rows of x, z in metres".into()
+            } else {
+                "3D bathymetry is an ESRI ASCII grid (.asc) or rows of x, y, z on a regular grid (.csv)".into()
+            }),
+        )
+    };
+    match (dim, ext.as_str()) {
+        (2, "asc") => cx.err(
+            sp,
+            "an ESRI grid is 3D bathymetry",
+            "a 2D scenario reads a transect CSV of x, z",
+        ),
+        (2, _) => Ok(Wall::Polyline(read_transect(&text).map_err(bad)?)),
+        (_, "asc") => Ok(Wall::HeightField(read_esri_ascii(&text).map_err(bad)?)),
+        _ => Ok(Wall::HeightField(read_xyz(&text).map_err(bad)?)),
+    }
+}
+
+fn set(cx: &mut Ctx, n: &mut Numerics, key: (String, Range<usize>), val: Pair<Rule>) -> Result<()> {
+    let vsp = span(&val);
+    if val.as_rule() == Rule::word {
+        return match key.0.as_str() {
+            "wall_model" => {
+                n.wall_model = if val.as_str() == "repulsive" {
+                    WallModel::Repulsive
+                } else {
+                    WallModel::Dummy
+                };
+                Ok(())
+            }
+            _ => cx.err(
+                vsp,
+                format!("`{}` takes a number", key.0),
+                "only wall_model takes repulsive or dummy",
+            ),
+        };
+    }
+    if key.0 == "wall_model" {
+        return cx.err(
+            vsp,
+            "wall_model is repulsive or dummy",
+            "set wall_model dummy",
+        );
+    }
+    match key.0.as_str() {
+        "cfl" => n.cfl = cx.positive(val, NONE, "cfl", "set cfl 0.25")?,
+        "force_coef" => {
+            n.force_coef = cx.positive(val, NONE, "force_coef", "set force_coef 0.25")?
+        }
+        "viscous_coef" => {
+            n.viscous_coef = cx.positive(val, NONE, "viscous_coef", "set viscous_coef 0.125")?
+        }
+        "sound_speed_factor" => {
+            n.sound_speed_factor =
+                cx.positive(val, NONE, "sound_speed_factor", "set sound_speed_factor 10")?
+        }
+        "delta" => {
+            let v = cx.expect(val, NONE, "delta", "set delta 0.1")?;
+            if !(0.0..=1.0).contains(&v) {
+                return cx.err(vsp, "delta must be between 0 and 1", "set delta 0.1");
+            }
+            n.delta = v;
+        }
+        "artificial_viscosity" => {
+            let v = cx.expect(
+                val,
+                NONE,
+                "artificial_viscosity",
+                "set artificial_viscosity 0.01",
+            )?;
+            if !(0.0..=1.0).contains(&v) {
+                return cx.err(
+                    vsp,
+                    "artificial_viscosity must be between 0 and 1",
+                    "set artificial_viscosity 0.01",
+                );
+            }
+            n.artificial_viscosity = v;
+        }
+        "max_speed" => {
+            n.max_speed =
+                Some(cx.positive(val, units::SPEED, "max_speed", "set max_speed 3 m/s")?)
+        }
+        "wall_repulsion" => {
+            let sp = span(&val);
+            let q = cx.value(val)?;
+            if q.dim != units::SPECIFIC_ENERGY || q.value <= 0.0 {
+                return cx.err(
+                    sp,
+                    format!(
+                        "wall_repulsion needs a positive squared speed, got {}",
+                        describe(q.dim)
+                    ),
+                    "set wall_repulsion 10 m/s * 1 m/s",
+                );
+            }
+            n.wall_repulsion = Some(q.value);
+        }
+        other => {
+            return cx.err(key.1, format!("unknown setting `{other}`"), "settings: cfl, force_coef, viscous_coef, sound_speed_factor, delta, artificial_viscosity, max_speed, wall_repulsion, wall_model");
+        }
+    }
+    Ok(())
+}
