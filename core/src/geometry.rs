@@ -118,10 +118,10 @@ fn inside_domain<const D: usize>(domain: &Aabb, p: &Vector<f64, D>) -> bool {
 }
 
 /// Places the fluid particles of every region. A lattice point belongs to the first region that
-/// contains it, and is kept only at least dp/2 (less a rounding margin) from every wall.
+/// contains it, and is kept only outside every wall (signed distance >= 0; wall particles are
+/// the lattice points strictly inside, so the two never share a point).
 pub fn place_fluid<const D: usize>(scene: &Scene) -> Vec<FluidSeed<D>> {
     let dp = scene.spacing;
-    let keep_out = 0.5 * dp * (1.0 - 1e-6);
     // The highest `BelowLevel` region: the water that submerged regions sit in.
     let water = scene
         .regions
@@ -149,7 +149,7 @@ pub fn place_fluid<const D: usize>(scene: &Scene) -> Vec<FluidSeed<D>> {
             if !inside_domain(&scene.domain, &p)
                 || taken.contains(&idx)
                 || !region.shape.contains(p.as_slice())
-                || scene.walls.iter().any(|w| wall_distance(w, &p) < keep_out)
+                || scene.walls.iter().any(|w| wall_distance(w, &p) < 0.0)
             {
                 return;
             }
@@ -165,8 +165,8 @@ pub fn place_fluid<const D: usize>(scene: &Scene) -> Vec<FluidSeed<D>> {
     out
 }
 
-/// Places wall particles: lattice points inside solid boxes within `layers` spacings of the
-/// surface (each lattice point once), and layers of points along each polyline segment.
+/// Places wall particles: the lattice points inside each solid (box, polyline bed, height
+/// field) within `layers` spacings of its surface, each lattice point once.
 pub fn place_walls<const D: usize>(scene: &Scene) -> Vec<Vector<f64, D>> {
     let dp = scene.spacing;
     let layers = scene.wall_layers();
@@ -228,27 +228,47 @@ pub fn place_walls<const D: usize>(scene: &Scene) -> Vec<Vector<f64, D>> {
                 });
             }
             Wall::Polyline(pts) => {
-                for s in pts.windows(2) {
-                    let (ax, ay) = (s[0][0], s[0][1]);
-                    let (dx, dy) = (s[1][0] - ax, s[1][1] - ay);
-                    let len = (dx * dx + dy * dy).sqrt();
-                    if len == 0.0 {
-                        continue;
-                    }
-                    let n = (len / dp).round().max(1.0) as usize;
-                    // Unit normal into the solid (right of the direction of travel).
-                    let (nx, ny) = (dy / len, -dx / len);
-                    for j in 0..n {
-                        let t = (j as f64 + 0.5) / n as f64;
-                        for k in 0..layers {
-                            let off = (k as f64 + 0.5) * dp;
-                            let mut p = Vector::<f64, D>::zeros();
-                            p[0] = ax + t * dx + off * nx;
-                            p[1] = ay + t * dy + off * ny;
-                            out.push(p);
-                        }
+                // On the fluid's lattice, like the boxes: lattice points on the solid side
+                // within the wall depth of the line. Fluid and wall then share one lattice,
+                // so no fluid particle starts closer than dp to a wall particle (a layered
+                // placement along a sloping line left gaps of up to 1.5 dp, and still water
+                // over a slope did not stay still).
+                let grow = |d: usize| if scene.periodic[d] { 0.0 } else { depth };
+                let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+                for q in pts {
+                    for d in 0..2 {
+                        lo[d] = lo[d].min(q[d] - depth);
+                        hi[d] = hi[d].max(q[d] + depth);
                     }
                 }
+                let min: Vec<f64> = (0..D)
+                    .map(|d| {
+                        if d < 2 {
+                            lo[d].max(scene.domain.min[d] - grow(d))
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect();
+                let max: Vec<f64> = (0..D)
+                    .map(|d| {
+                        if d < 2 {
+                            hi[d].min(scene.domain.max[d] + grow(d))
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect();
+                for_lattice_in::<D>(&min, &max, dp, |idx| {
+                    let p = point_of(idx, dp);
+                    let sd = polyline_distance(pts, p[0], p[1]);
+                    let in_period =
+                        (0..D).all(|d| !scene.periodic[d] || p[d] < scene.domain.max[d]);
+                    if sd < 0.0 && sd > -depth && in_period && !taken.contains(&idx) {
+                        taken.insert(idx);
+                        out.push(p);
+                    }
+                });
             }
         }
     }
@@ -319,7 +339,7 @@ mod tests {
         let f = place_fluid::<2>(&s);
         assert!(
             f.iter()
-                .all(|p| polyline_distance(&bed, p.pos[0], p.pos[1]) >= 0.05 * (1.0 - 1e-6))
+                .all(|p| polyline_distance(&bed, p.pos[0], p.pos[1]) >= 0.0)
         );
         let w = place_walls::<2>(&s);
         assert!(w.len() > 210);
