@@ -9,7 +9,7 @@ let depth = 0.5 m
 let slope = 20 deg
 
 # A beach rising from x = 1 m at the angle `slope`; the bed polyline is solid below.
-domain (0, 0) (2.5 m, 1.0 m) walls left right bottom
+domain (0, 0) (2.5 m, 1.0 m) walls left right     # the bed closes the bottom
 bathymetry polyline (0, 0) (1.0, 0) (2.5, 1.5 * tan(slope))
 water level depth
 

@@ -55,12 +55,7 @@ pub fn advance<T: Real, const D: usize>(
     until: f64,
     threads: usize,
 ) -> RunReport {
-    let opts = RunOptions {
-        until,
-        out_dir: None,
-        threads,
-        vtk_every: None,
-    };
+    let opts = RunOptions::quiet(until, threads);
     match run(sim, &opts, &mut |_| {}) {
         Ok(r) => r,
         Err(e) => panic!("run failed: {e}"),

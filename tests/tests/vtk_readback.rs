@@ -67,10 +67,8 @@ fn readback<T: Real>(dir: &Path) {
     let scene = dam_break_2d(0.05, 0.5, 1.0, 2.0, 1.5, 0.05);
     let mut sim = build::<T, 2>(&scene).expect("builds");
     let opts = RunOptions {
-        until: 0.05,
-        out_dir: Some(dir.to_path_buf()),
-        threads: 1,
         vtk_every: Some(0.02),
+        ..RunOptions::for_scene(&scene, Some(dir.to_path_buf()), 1)
     };
     let rep = run(&mut sim, &opts, &mut |_| {}).expect("runs");
     assert!(dir.join("run.json").exists());

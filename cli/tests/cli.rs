@@ -1,0 +1,160 @@
+//! The command line: exit codes (0 ok, 1 run failure, 2 bad input), `check` runs nothing,
+//! `run` writes its outputs and a copy of the scenario, non-UTF-8 input is a located error.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_slidewave"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("slidewave-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("tmp dir");
+    d
+}
+
+fn scenario(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join("scenarios")
+        .join(name)
+}
+
+#[test]
+fn check_prints_the_summary_and_runs_nothing() {
+    let out = bin()
+        .arg("check")
+        .arg(scenario("dam-break-2d.sw"))
+        .output()
+        .expect("runs");
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    for want in [
+        "water",
+        "walls",
+        "model plan",
+        "first dt",
+        "memory",
+        "nothing was run",
+    ] {
+        assert!(text.contains(want), "check output lacks {want}:\n{text}");
+    }
+}
+
+#[test]
+fn bad_input_exits_2_with_a_located_message() {
+    let d = tmp("bad");
+    let f = d.join("bad.sw");
+    std::fs::write(&f, "dimension 2\nspacing 3 s\n").expect("write");
+    let out = bin()
+        .arg("check")
+        .arg(&f)
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("bad.sw:2:9") && err.contains("needs a length"),
+        "{err}"
+    );
+
+    std::fs::write(&f, b"dimension 2\nspacing \xff\xfe 0.01 m\n").expect("write");
+    let out = bin()
+        .arg("run")
+        .arg(&f)
+        .arg("--out")
+        .arg(d.join("o"))
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("UTF-8") && err.contains("bad.sw:2:9"), "{err}");
+
+    let out = bin()
+        .arg("check")
+        .arg(d.join("missing.sw"))
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn run_writes_outputs_and_a_copy_of_the_scenario() {
+    let d = tmp("run");
+    let out = bin()
+        .args([
+            "run",
+            "--spacing",
+            "0.05",
+            "--until",
+            "0.05",
+            "--quiet",
+            "--threads",
+            "1",
+            "--out",
+        ])
+        .arg(&d)
+        .arg(scenario("dam-break-2d.sw"))
+        .output()
+        .expect("runs");
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for f in [
+        "run.json",
+        "dam-break-2d.pvd",
+        "dam-break-2d_00000.vtu",
+        "dam-break-2d_walls.vtu",
+        "gauges.csv",
+        "profiles.csv",
+        "dam-break-2d.sw",
+    ] {
+        assert!(d.join(f).exists(), "{f} missing");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_failing_run_exits_1_and_keeps_its_last_output() {
+    let d = tmp("fail");
+    let f = d.join("blowup.sw");
+    // A sound speed far too low for the fall: densities leave the allowed band.
+    std::fs::write(
+        &f,
+        "dimension 2\nspacing 0.05 m\nduration 1 s\ndomain (0, 0) (2, 2) walls left right bottom\nmaterial water { newtonian density 1000 kg/m3 }\nregion water box (0, 0) (0.5, 1.5)\nset max_speed 0.05 m/s\noutput vtk every 0.01 s\n",
+    )
+    .expect("write");
+    let out = bin()
+        .args(["run", "--quiet", "--out"])
+        .arg(d.join("o"))
+        .arg(&f)
+        .output()
+        .expect("runs");
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("particle") && err.contains("step"), "{err}");
+    let json = std::fs::read_to_string(d.join("o").join("run.json")).expect("run.json kept");
+    assert!(json.contains("failed"), "{json}");
+    assert!(
+        d.join("o").join("scenario.pvd").exists(),
+        "last good output kept"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}

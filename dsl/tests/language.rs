@@ -1,0 +1,335 @@
+//! Grammar and checks: each construct compiles to the right scene values, each error kind is
+//! reported at its line and column, and thousands of mutated scenarios never panic.
+
+use slidewave_core::scene::{Gauge, RegionShape, Wall};
+use slidewave_dsl::{CompileOptions, ScenarioError, compile};
+
+const BASE: &str = "scenario \"t\"\ndimension 2\nspacing 0.02 m\nduration 1 s\ndomain (0, 0) (4, 3) walls left right bottom\n";
+
+fn ok(src: &str) -> slidewave_dsl::Scenario {
+    compile(src, &CompileOptions::default())
+        .unwrap_or_else(|e| panic!("{}", e.render("t.sw", src, false)))
+}
+
+fn fails(src: &str) -> ScenarioError {
+    match compile(src, &CompileOptions::default()) {
+        Ok(_) => panic!("should fail:\n{src}"),
+        Err(e) => e,
+    }
+}
+
+/// Asserts an error at (line, column) whose message contains `needle`.
+fn error_at(src: &str, line: usize, column: usize, needle: &str) {
+    let e = fails(src);
+    assert_eq!((e.line, e.column), (line, column), "{e}");
+    assert!(
+        e.message.contains(needle),
+        "`{}` lacks `{needle}`",
+        e.message
+    );
+    assert!(e.help.is_some(), "every error has a hint: {e}");
+}
+
+#[test]
+fn units_lets_and_functions() {
+    let s = ok(&format!(
+        "{BASE}let d = 150 cm\nlet a = 30 deg\nwater level d * sin(a) + sqrt(4 m * 1 m) - max(1 mm, 2 mm) / 2\ngravity 9810 mm / 1 s / 1 s\n"
+    ));
+    let level = match &s.scene.regions[0].shape {
+        RegionShape::BelowLevel(l) => *l,
+        other => panic!("{other:?}"),
+    };
+    assert!((level - (0.75 + 2.0 - 0.001)).abs() < 1e-12, "{level}");
+    assert!((s.scene.gravity[1] + 9.81).abs() < 1e-12);
+    assert_eq!(s.scene.fluids[0].name, "water", "default water");
+    assert!(s.defaults.iter().any(|d| d.contains("water")));
+}
+
+#[test]
+fn shapes_materials_gauges_profiles() {
+    let s = ok(&format!(
+        "{BASE}material mud {{ newtonian density 1.6e3 kg/m3 viscosity 2 Pa.s }}\nregion mud triangle (0.1, 0.1) (1, 0.1) (0.1, 1)\nregion mud circle (2, 1) radius 20 cm\nslide mud polygon (3, 0.1) (3.5, 0.1) (3.5, 0.6) (3, 0.6)\nwater level 2 m\ngauge surface at x = 1.5 m\ngauge pressure at (2 m, 0.5 m)\nprofile surface from x = 0.5 m to 3.5 m points 40 at t = 0.5 s, 1 s\noutput vtk every 0.1 s\nset cfl 0.2\nset wall_model repulsive\nkernel cubic\nsmoothing 1.3\nprecision f32\n"
+    ));
+    let sc = &s.scene;
+    assert_eq!(sc.fluids.len(), 2);
+    assert_eq!(sc.fluids[0].density, 1600.0);
+    assert_eq!(sc.regions.len(), 4);
+    assert!(
+        matches!(sc.regions[1].shape, RegionShape::Circle { radius, .. } if (radius - 0.2).abs() < 1e-12)
+    );
+    assert!(
+        matches!(sc.regions[3].shape, RegionShape::BelowLevel(_)),
+        "water comes last so slides take precedence"
+    );
+    assert_eq!(
+        sc.output.gauges,
+        vec![Gauge::Surface(vec![1.5]), Gauge::Pressure(vec![2.0, 0.5])]
+    );
+    assert_eq!(sc.output.profiles[0].times, vec![0.5, 1.0]);
+    assert_eq!(sc.output.vtk_every, Some(0.1));
+    assert_eq!(sc.numerics.cfl, 0.2);
+    assert_eq!(s.precision.as_deref(), Some("f32"));
+    assert_eq!(sc.walls.len(), 3);
+}
+
+#[test]
+fn three_d_shapes_and_bathymetry_file() {
+    let dir = std::env::temp_dir().join(format!("sw-dsl-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("tmp");
+    std::fs::write(dir.join("bed.asc"), "ncols 3\nnrows 3\nxllcorner -0.5\nyllcorner -0.5\ncellsize 1\n0.3 0.2 0.1\n0.3 0.2 0.1\n0.3 0.2 0.1\n").expect("write");
+    let src = "dimension 3\nspacing 0.05 m\nduration 1 s\ndomain (0, 0, 0) (2, 2, 1) walls left right front back\nbathymetry from \"bed.asc\"\nmaterial water { newtonian density 1000 kg/m3 }\nregion water ellipsoid (1, 1, 0.6) semi_axes (0.3, 0.3, 0.2)\nregion water extrude polygon (0.1, 0.5) (0.5, 0.5) (0.1, 0.9) from y = 0.2 m to 0.8 m\ngauge surface at (1, 1)\n";
+    let opts = CompileOptions {
+        base_dir: dir.clone(),
+        ..CompileOptions::default()
+    };
+    let s = compile(src, &opts).unwrap_or_else(|e| panic!("{}", e.render("t.sw", src, false)));
+    assert!(matches!(s.scene.walls.last(), Some(Wall::HeightField(h)) if h.nodes == [3, 3]));
+    let missing = compile(&src.replace("bed.asc", "nope.asc"), &opts).expect_err("missing file");
+    assert_eq!((missing.line, missing.column), (5, 17));
+    assert!(missing.message.contains("cannot read"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn errors_name_line_and_column() {
+    // wrong units
+    error_at("dimension 2\nspacing 3 s\n", 2, 9, "needs a length");
+    error_at(
+        &format!("{BASE}water level 2 kg/m3\n"),
+        6,
+        13,
+        "needs a length",
+    );
+    error_at(&format!("{BASE}let a = 1 m + 2 s\n"), 6, 13, "cannot add");
+    error_at(&format!("{BASE}let a = sin(2 m)\n"), 6, 13, "plain number");
+    // undefined names and materials
+    error_at(
+        &format!("{BASE}water level depth\n"),
+        6,
+        13,
+        "undefined name `depth`",
+    );
+    error_at(
+        &format!("{BASE}region sand box (0, 0) (1, 1)\n"),
+        6,
+        1,
+        "undefined material `sand`",
+    );
+    // syntax
+    error_at(
+        &format!("{BASE}spacing 3 furlongs\n"),
+        6,
+        11,
+        "syntax error",
+    );
+    error_at(&format!("{BASE}wibble 3\n"), 6, 1, "syntax error");
+    error_at("dimension 2\nspacing (0.01 m\n", 3, 1, "syntax error");
+    // duplicates, missing statements, bad values
+    error_at(&format!("{BASE}spacing 0.01 m\n"), 6, 1, "given twice");
+    error_at("spacing 0.01 m\n", 1, 1, "dimension");
+    error_at("", 1, 1, "dimension");
+    error_at("dimension 4\n", 1, 11, "2 or 3");
+    error_at(
+        &format!("{BASE}water level 1 m\nlet z = 1 m / 0\n"),
+        7,
+        9,
+        "finite",
+    );
+    // geometry
+    error_at(
+        &format!(
+            "{BASE}material m {{ newtonian density 1000 kg/m3 }}\nregion m box (3, 0) (5, 1)\n"
+        ),
+        7,
+        1,
+        "outside the domain",
+    );
+    error_at(
+        &format!(
+            "{BASE}material m {{ newtonian density 1000 kg/m3 }}\nregion m box (0, 0) (1, 1)\nregion m circle (1, 1) radius 0.3 m\n"
+        ),
+        8,
+        1,
+        "overlaps",
+    );
+    error_at(
+        &format!(
+            "{BASE}material m {{ newtonian density 1000 kg/m3 }}\nregion m box (0, 0) (1, 0.05)\n"
+        ),
+        7,
+        1,
+        "too coarse",
+    );
+    error_at(
+        &format!(
+            "{BASE}material m {{ newtonian density 1000 kg/m3 }}\nregion m ellipsoid (1, 1, 1) semi_axes (1, 1, 1)\n"
+        ),
+        7,
+        10,
+        "3D shape",
+    );
+    // models not available yet
+    error_at(
+        &format!("{BASE}material s {{ bingham density 1950 kg/m3 }}\n"),
+        6,
+        14,
+        "not available",
+    );
+    // size refused before allocation, with the estimate
+    let e = fails(
+        "dimension 3\nspacing 1 mm\nduration 1 s\ndomain (0,0,0) (100,100,10)\nwater level 5 m\n",
+    );
+    assert_eq!((e.line, e.column), (2, 1));
+    assert!(
+        e.message.contains("particles") && e.message.contains("above the limit"),
+        "{}",
+        e.message
+    );
+}
+
+#[test]
+fn reports_render_with_file_line_caret_and_hint() {
+    let src = "dimension 2\nspacing 3 s\n";
+    let e = fails(src);
+    let text = e.render("site.sw", src, false);
+    assert!(text.contains("site.sw:2:9"), "{text}");
+    assert!(text.contains("spacing 3 s"), "{text}");
+    assert!(text.contains("for example"), "{text}");
+}
+
+/// Deterministic generator for the mutation test.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+}
+
+fn mutate(src: &str, rng: &mut Rng) -> String {
+    let mut s: Vec<char> = src.chars().collect();
+    for _ in 0..1 + rng.below(3) {
+        let n = s.len();
+        match rng.below(7) {
+            0 if n > 0 => {
+                let i = rng.below(n);
+                s.remove(i);
+            }
+            1 if n > 0 => {
+                let i = rng.below(n);
+                let c = s[i];
+                s.insert(i, c);
+            }
+            2 => {
+                // delete or duplicate a line
+                let text: String = s.iter().collect();
+                let mut lines: Vec<&str> = text.lines().collect();
+                if !lines.is_empty() {
+                    let i = rng.below(lines.len());
+                    if rng.below(2) == 0 {
+                        lines.remove(i);
+                    } else {
+                        let l = lines[i];
+                        lines.insert(i, l);
+                    }
+                }
+                s = lines.join("\n").chars().collect();
+            }
+            3 => {
+                // replace a number with an extreme one
+                let text: String = s.iter().collect();
+                let starts: Vec<usize> = text
+                    .char_indices()
+                    .filter(|(_, c)| c.is_ascii_digit())
+                    .map(|(i, _)| i)
+                    .collect();
+                if !starts.is_empty() {
+                    let at = starts[rng.below(starts.len())];
+                    let end = text[at..]
+                        .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+                        .map_or(text.len(), |e| at + e);
+                    let repl = [
+                        "1e308",
+                        "-1",
+                        "0",
+                        "NaN",
+                        "1e-300",
+                        "99999999999",
+                        "-0",
+                        "1e400",
+                        "0.0000001",
+                    ][rng.below(9)];
+                    s = format!("{}{}{}", &text[..at], repl, &text[end..])
+                        .chars()
+                        .collect();
+                }
+            }
+            4 => {
+                let i = rng.below(n + 1);
+                let junk = [
+                    '(', ')', '{', '}', ',', '"', '=', '#', '\n', '\u{0}', 'é', '-', '^', '/',
+                ][rng.below(14)];
+                s.insert(i, junk);
+            }
+            5 if n > 0 => {
+                // truncate
+                let i = rng.below(n);
+                s.truncate(i);
+            }
+            _ => {}
+        }
+    }
+    s.into_iter().collect()
+}
+
+#[test]
+fn thousands_of_mutated_scenarios_never_panic() {
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join("scenarios");
+    let mut sources = Vec::new();
+    for entry in std::fs::read_dir(&dir).expect("scenarios/") {
+        let p = entry.expect("entry").path();
+        if p.extension().and_then(|e| e.to_str()) == Some("sw") {
+            sources.push(std::fs::read_to_string(&p).expect("read"));
+        }
+    }
+    assert!(!sources.is_empty());
+    let opts = CompileOptions {
+        base_dir: dir,
+        ..CompileOptions::default()
+    };
+    let mut rng = Rng(0x5eed_1234_abcd_9876);
+    let (mut total, mut errors) = (0, 0);
+    for round in 0..4000 {
+        let src = mutate(&sources[round % sources.len()], &mut rng);
+        let result = std::panic::catch_unwind(|| compile(&src, &opts));
+        match result {
+            Err(_) => panic!("panic on mutated input {round}:\n{src}"),
+            Ok(Err(e)) => {
+                errors += 1;
+                let lines = src.split('\n').count().max(1);
+                assert!(
+                    e.line >= 1 && e.line <= lines + 1,
+                    "line {} of {lines}: {e}",
+                    e.line
+                );
+                assert!(
+                    e.column >= 1 && e.span.start <= src.len() && e.span.end <= src.len(),
+                    "{e}"
+                );
+                assert!(!e.message.is_empty());
+            }
+            Ok(Ok(_)) => {}
+        }
+        total += 1;
+    }
+    eprintln!("mutated scenarios: {total}, rejected with a located error: {errors}");
+    assert_eq!(total, 4000);
+    assert!(errors > 1000, "most mutations are errors: {errors}");
+}

@@ -1,0 +1,133 @@
+//! The scenario language end to end: every bundled scenario checks and builds, the
+//! dam-break scenario reproduces the core's dam break, still water over a slope stays at rest,
+//! the free-surface gauge finds still water's level, and gauges/profiles reach their CSVs.
+
+use slidewave_core::cases::dam_break_2d;
+use slidewave_core::gauges::surface_elevation;
+use slidewave_core::runner::{RunOptions, run};
+use slidewave_core::{Scene, build};
+use slidewave_dsl::{CompileOptions, compile};
+use slidewave_tests::{advance, front};
+use std::path::PathBuf;
+
+fn scenarios_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join("scenarios")
+}
+
+fn load(name: &str, spacing: Option<f64>) -> Scene {
+    let path = scenarios_dir().join(name);
+    let src = std::fs::read_to_string(&path).expect("bundled scenario");
+    let opts = CompileOptions {
+        base_dir: scenarios_dir(),
+        spacing,
+        ..CompileOptions::default()
+    };
+    match compile(&src, &opts) {
+        Ok(s) => s.scene,
+        Err(e) => panic!("{}", e.render(name, &src, false)),
+    }
+}
+
+#[test]
+fn every_bundled_scenario_checks_and_builds() {
+    let mut n = 0;
+    for entry in std::fs::read_dir(scenarios_dir()).expect("scenarios/") {
+        let path = entry.expect("entry").path();
+        if path.extension().and_then(|e| e.to_str()) != Some("sw") {
+            continue;
+        }
+        let name = path
+            .file_name()
+            .and_then(|s| s.to_str())
+            .unwrap_or_default()
+            .to_string();
+        let scene = load(&name, None);
+        let particles = match scene.dimension {
+            2 => build::<f64, 2>(&scene).map(|s| s.particle_count()),
+            _ => build::<f64, 3>(&scene).map(|s| s.particle_count()),
+        }
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(particles > 0);
+        n += 1;
+    }
+    assert!(n >= 4, "the four scenarios of issue 3 are bundled");
+}
+
+#[test]
+fn dam_break_scenario_gives_the_core_dam_break_front() {
+    let dp = 0.05; // 40 particles across the column height, as in the core's test
+    let from_file = load("dam-break-2d.sw", Some(dp));
+    let in_code = dam_break_2d(dp, 1.0, 2.0, 4.0, 3.0, 1.0);
+    let mut a = build::<f64, 2>(&from_file).expect("builds");
+    let mut b = build::<f64, 2>(&in_code).expect("builds");
+    assert_eq!(a.fluid.len(), b.fluid.len());
+    advance(&mut a, 0.3, 2);
+    advance(&mut b, 0.3, 2);
+    let (fa, fb) = (front(&a), front(&b));
+    eprintln!("front at 0.3 s: scenario {fa:.5} m, core case {fb:.5} m");
+    // The two differ only in wall particles far above the flow (the scenario's walls reach
+    // past the domain top) and so in summation order: a tenth of a spacing is ample.
+    assert!((fa - fb).abs() < 0.1 * dp, "{fa} vs {fb}");
+}
+
+#[test]
+fn still_water_over_a_slope_stays_at_rest_and_its_surface_is_found() {
+    let scene = load("still-water-slope.sw", None);
+    let mut sim = build::<f64, 2>(&scene).expect("builds");
+    let dp = scene.spacing;
+    let depth: f64 = 0.5;
+    // Free-surface gauge on still water: the fluid fraction crosses 1/2 at the level.
+    let eta0 = surface_elevation(&sim, &[0.5]);
+    advance(&mut sim, 3.0, 2);
+    let eta = surface_elevation(&sim, &[0.5]);
+    let speed = sim.max_speed() / (9.81 * depth).sqrt();
+    eprintln!(
+        "still water on a slope: max speed / sqrt(g H) = {speed:.5} after 3 s; surface at x = 0.5: {eta0:.5} m at t = 0, {eta:.5} m at 3 s (level {depth})"
+    );
+    assert!(speed < 0.01, "largest speed {speed:.5} sqrt(gH)");
+    // A quarter spacing: the crossing of a kernel-smoothed fraction sits within the top
+    // particle layer's half thickness of the level.
+    assert!((eta0 - depth).abs() < 0.25 * dp, "surface {eta0} at t = 0");
+    assert!((eta - depth).abs() < 0.25 * dp, "surface {eta} after 3 s");
+}
+
+#[test]
+fn gauges_and_profiles_reach_their_csv_files_with_units() {
+    let mut scene = load("dam-break-2d.sw", Some(0.05));
+    scene.duration = 0.2;
+    let dir = std::env::temp_dir().join(format!("slidewave-gauges-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut sim = build::<f64, 2>(&scene).expect("builds");
+    let opts = RunOptions::for_scene(&scene, Some(dir.clone()), 2);
+    run(&mut sim, &opts, &mut |_| {}).expect("runs");
+    let gauges = std::fs::read_to_string(dir.join("gauges.csv")).expect("gauges.csv");
+    let header = gauges.lines().next().unwrap_or_default();
+    assert!(
+        header.starts_with(
+            "time [s],surface at (0.5) m [m],surface at (2) m [m],pressure at (3.99;0.2) m [Pa]"
+        ),
+        "{header}"
+    );
+    let rows: Vec<Vec<&str>> = gauges
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert!(rows.len() >= 40, "0.2 s at 0.005 s: {} rows", rows.len());
+    let first: f64 = rows[0][1].parse().expect("surface in the column at t = 0");
+    assert!((first - 2.0).abs() < 0.25 * 0.05, "column top {first}");
+    assert!(
+        rows[0][2].is_empty(),
+        "dry at x = 2 m at t = 0 is an empty field"
+    );
+    let profiles = std::fs::read_to_string(dir.join("profiles.csv")).expect("profiles.csv");
+    assert!(profiles.starts_with("profile,requested time [s],time [s],x [m],y [m],surface [m]"));
+    assert_eq!(
+        profiles.lines().count(),
+        1 + 81,
+        "one profile time (0.2 s) within the run, 81 points"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
