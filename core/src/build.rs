@@ -5,6 +5,7 @@ use crate::eos::{Tait, hydrostatic_density};
 use crate::geometry::{place_fluid, place_walls};
 use crate::grid::CellGrid;
 use crate::particles::{FluidParticles, WallParticles};
+use crate::physics::strain_rate::BinghamParams;
 use crate::plan::ModelPlan;
 use crate::real::{Real, Vector, vector_from};
 use crate::scene::{Scene, SceneError, WallModel};
@@ -97,6 +98,7 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
         fluid.mass.push(T::of(rho * cell));
         fluid.vol.push(T::of(cell));
         fluid.visc.push(T::of(mat.viscosity));
+        fluid.shear.push(T::zero());
         fluid.acc.push(Vector::zeros());
         fluid.drho.push(T::zero());
         fluid.material.push(s.material as u16);
@@ -130,7 +132,7 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
     let nu_max = scene
         .fluids
         .iter()
-        .map(|f| f.viscosity / f.density)
+        .map(|f| f.bingham.map_or(f.viscosity, |b| b.max_viscosity) / f.density)
         .fold(0.0, f64::max);
     let params = Params::<T, D> {
         dp,
@@ -138,6 +140,18 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
         kernel: n.kernel,
         eos,
         rho0: scene.fluids.iter().map(|f| T::of(f.density)).collect(),
+        bingham: scene
+            .fluids
+            .iter()
+            .map(|f| {
+                f.bingham.map(|b| BinghamParams {
+                    eta: T::of(f.viscosity),
+                    tau_y: T::of(b.yield_stress),
+                    m: T::of(b.regularisation),
+                    eta_max: T::of(b.max_viscosity),
+                })
+            })
+            .collect(),
         hydro: scene
             .fluids
             .iter()

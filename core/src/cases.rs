@@ -12,6 +12,7 @@ pub fn water(viscosity: f64) -> FluidMaterial {
         name: "water".into(),
         density: 1000.0,
         viscosity,
+        bingham: None,
     }
 }
 
@@ -189,6 +190,7 @@ impl Poiseuille {
                 name: "fluid".into(),
                 density: self.rho,
                 viscosity: self.nu * self.rho,
+                bingham: None,
             }],
             regions: vec![FluidRegion {
                 material: 0,
@@ -208,5 +210,75 @@ impl Poiseuille {
             },
             output: OutputSettings::default(),
         }
+    }
+}
+
+/// Steady plane Poiseuille flow of a Bingham fluid (ANALYTICAL.md section 3): walls at y = 0 and
+/// y = 2h, driving gradient G = rho F along x, periodic in x.
+#[derive(Clone, Copy, Debug)]
+pub struct BinghamPoiseuille {
+    /// Half-width h (m).
+    pub half_width: f64,
+    /// Density (kg/m3).
+    pub rho: f64,
+    /// Plastic viscosity mu_p (Pa s).
+    pub mu: f64,
+    /// Yield stress tau_y (Pa).
+    pub tau_y: f64,
+    /// Body force F (m/s2); G = rho F.
+    pub force: f64,
+    /// Papanastasiou m (s).
+    pub m: f64,
+    /// Viscosity cap (Pa s).
+    pub eta_max: f64,
+}
+
+impl BinghamPoiseuille {
+    /// G = rho F (Pa/m).
+    pub fn gradient(&self) -> f64 {
+        self.rho * self.force
+    }
+
+    /// Plug half-width y0 = tau_y / G (m).
+    pub fn plug_half_width(&self) -> f64 {
+        self.tau_y / self.gradient()
+    }
+
+    /// Plug velocity u_p = G (h - y0)^2 / (2 mu_p) (m/s).
+    pub fn plug_velocity(&self) -> f64 {
+        let (h, y0) = (self.half_width, self.plug_half_width());
+        self.gradient() * (h - y0).powi(2) / (2.0 * self.mu)
+    }
+
+    /// Exact velocity at distance `y` from the centre line (m/s).
+    pub fn velocity(&self, y: f64) -> f64 {
+        let (h, y0, g) = (self.half_width, self.plug_half_width(), self.gradient());
+        let y = y.abs();
+        if y <= y0 {
+            self.plug_velocity()
+        } else {
+            g / (2.0 * self.mu) * ((h * h - y * y) - 2.0 * y0 * (h - y))
+        }
+    }
+
+    /// The scene with `across` particles over the channel width 2h, 16 spacings long in x.
+    pub fn scene(&self, across: usize, duration: f64) -> Scene {
+        let width = 2.0 * self.half_width;
+        let mut s = Poiseuille {
+            width,
+            nu: self.mu / self.rho,
+            force: self.force,
+            rho: self.rho,
+        }
+        .scene(across, 16, duration);
+        s.name = "bingham-poiseuille-2d".into();
+        s.fluids[0].name = "soil".into();
+        s.fluids[0].bingham = Some(crate::scene::Bingham {
+            yield_stress: self.tau_y,
+            regularisation: self.m,
+            max_viscosity: self.eta_max,
+        });
+        s.numerics.max_speed = Some(self.plug_velocity());
+        s
     }
 }

@@ -294,6 +294,7 @@ mod tests {
                 name: "water".into(),
                 density: 1000.0,
                 viscosity: 1e-3,
+                bingham: None,
             }],
             regions: vec![FluidRegion {
                 material: 0,

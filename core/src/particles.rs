@@ -18,8 +18,11 @@ pub struct FluidParticles<T: Real, const D: usize> {
     pub mass: Vec<T>,
     /// Volumes m / rho, refreshed with the pressure so the passes need no division.
     pub vol: Vec<T>,
-    /// Dynamic viscosity used in the laminar term (Pa s).
+    /// Dynamic viscosity used in the laminar term (Pa s): the material's, or the Bingham
+    /// effective viscosity of the last strain-rate pass.
     pub visc: Vec<T>,
+    /// Shear rate gamma_dot = sqrt(2 D:D) of the last strain-rate pass (1/s; 0 without soil).
+    pub shear: Vec<T>,
     /// Accelerations from the last momentum pass (m/s2).
     pub acc: Vec<Vector<T, D>>,
     /// Density rates from the last continuity pass (kg/m3/s).
@@ -54,6 +57,7 @@ impl<T: Real, const D: usize> FluidParticles<T, D> {
         apply(&mut self.mass, order);
         apply(&mut self.vol, order);
         apply(&mut self.visc, order);
+        apply(&mut self.shear, order);
         apply(&mut self.acc, order);
         apply(&mut self.drho, order);
         apply(&mut self.material, order);

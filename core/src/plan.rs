@@ -18,8 +18,14 @@ pub struct ModelPlan {
     pub walls: bool,
     /// Wall model used when there are walls.
     pub wall_model: WallModel,
-    /// Number of fluid materials (phases); above 1 the interface treatment would run.
+    /// Number of fluid materials (phases). The interface treatment is the volume form of the
+    /// continuity and pressure sums (a neighbour of the other phase enters with its own
+    /// position, velocity, volume and pressure), so it needs no pass of its own.
     pub phases: usize,
+    /// Strain-rate pass and Bingham effective viscosity: some material is Bingham.
+    pub bingham: bool,
+    /// Harmonic mean of the two viscosities in the laminar term for pairs of two materials.
+    pub harmonic_viscosity: bool,
     /// Periodic axes.
     pub periodic: Vec<bool>,
 }
@@ -34,6 +40,8 @@ impl ModelPlan {
             walls: !scene.walls.is_empty(),
             wall_model: scene.numerics.wall_model,
             phases: scene.fluids.len(),
+            bingham: scene.fluids.iter().any(|f| f.bingham.is_some()),
+            harmonic_viscosity: scene.fluids.len() > 1,
             periodic: scene.periodic.clone(),
         }
     }
@@ -57,8 +65,18 @@ impl fmt::Display for ModelPlan {
         writeln!(f, "  pressure gradient + body force          on")?;
         writeln!(
             f,
-            "  laminar viscosity (Morris 1997)         {}",
-            on(self.laminar_viscosity)
+            "  laminar viscosity (Morris 1997)         {}{}",
+            on(self.laminar_viscosity),
+            if self.harmonic_viscosity {
+                ", harmonic mean across phases"
+            } else {
+                ""
+            }
+        )?;
+        writeln!(
+            f,
+            "  strain rate + Bingham (Papanastasiou)   {}",
+            on(self.bingham)
         )?;
         writeln!(
             f,

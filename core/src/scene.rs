@@ -49,15 +49,39 @@ impl Aabb {
     }
 }
 
-/// A Newtonian fluid material.
+/// A fluid material: Newtonian, or Bingham when `bingham` is set.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FluidMaterial {
     /// Name used in reports and output.
     pub name: String,
     /// Reference density rho0 (kg/m3).
     pub density: f64,
-    /// Dynamic viscosity eta (Pa s); 0 switches the laminar term off for this material.
+    /// Dynamic viscosity eta (Pa s), the plastic viscosity of a Bingham material; 0 switches
+    /// the laminar term off for a Newtonian material.
     pub viscosity: f64,
+    /// Bingham viscoplastic behaviour (seed eq. 9), None for a Newtonian fluid.
+    #[serde(default)]
+    pub bingham: Option<Bingham>,
+}
+
+/// Bingham law tau = eta gamma_dot + tau_y (seed eq. 9) through the Papanastasiou (1987)
+/// effective viscosity eta_eff = eta + tau_y (1 - exp(-m gamma_dot)) / gamma_dot, capped at
+/// `max_viscosity`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Bingham {
+    /// Yield stress tau_y (Pa).
+    pub yield_stress: f64,
+    /// Papanastasiou exponent m (s); default 100 s.
+    pub regularisation: f64,
+    /// Cap eta_max of the effective viscosity (Pa s); default 1000 Pa s.
+    pub max_viscosity: f64,
+}
+
+impl Bingham {
+    /// Default Papanastasiou exponent m (s).
+    pub const DEFAULT_REGULARISATION: f64 = 100.0;
+    /// Default viscosity cap eta_max (Pa s).
+    pub const DEFAULT_MAX_VISCOSITY: f64 = 1000.0;
 }
 
 /// Where a fluid material starts. Fluid is placed on the lattice x_i = (i + 1/2) dp.
@@ -604,6 +628,33 @@ impl Scene {
                     what: format!("viscosity of fluid {i} ({})", f.name),
                     value: f.viscosity,
                 });
+            }
+            if let Some(b) = &f.bingham {
+                positive(
+                    &format!("plastic viscosity of fluid {i} ({})", f.name),
+                    f.viscosity,
+                )?;
+                positive(
+                    &format!("yield stress of fluid {i} ({})", f.name),
+                    b.yield_stress,
+                )?;
+                positive(
+                    &format!("regularisation m of fluid {i} ({})", f.name),
+                    b.regularisation,
+                )?;
+                positive(
+                    &format!("max viscosity of fluid {i} ({})", f.name),
+                    b.max_viscosity,
+                )?;
+                if b.max_viscosity < f.viscosity {
+                    return Err(SceneError::NotPositive {
+                        what: format!(
+                            "max viscosity minus plastic viscosity of fluid {i} ({})",
+                            f.name
+                        ),
+                        value: b.max_viscosity - f.viscosity,
+                    });
+                }
             }
         }
         for (i, r) in self.regions.iter().enumerate() {

@@ -17,6 +17,7 @@ use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
 use crate::particles::{FluidParticles, WallParticles};
 use crate::physics::continuity::{self, ContinuityConsts};
 use crate::physics::momentum::{self, MomentumConsts};
+use crate::physics::strain_rate::{self, BinghamParams};
 use crate::physics::{FluidView, WallView, dummy_walls};
 use crate::plan::ModelPlan;
 use crate::real::{Real, Vector};
@@ -36,6 +37,8 @@ pub struct Params<T: Real, const D: usize> {
     pub eos: Tait<T>,
     /// Reference density per material (kg/m3).
     pub rho0: Vec<T>,
+    /// Bingham constants per material (None: Newtonian).
+    pub bingham: Vec<Option<BinghamParams<T>>>,
     /// rho0 / c0^2 per material.
     pub hydro: Vec<T>,
     /// Material names.
@@ -161,6 +164,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             if s.plan.dummy_walls() {
                 k.walls(s);
             }
+            if s.plan.bingham {
+                k.strain_rate(s);
+            }
             k.momentum(s);
         });
         self.next_dt = self.dt_limits().choose();
@@ -245,6 +251,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             if s.plan.dummy_walls() {
                 k.walls(s);
             }
+            if s.plan.bingham {
+                k.strain_rate(s);
+            }
             k.momentum(s);
         });
 
@@ -305,6 +314,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
 trait KernelDispatch<T: Real, const D: usize> {
     fn continuity(&self, s: &mut Simulation<T, D>);
     fn walls(&self, s: &mut Simulation<T, D>);
+    fn strain_rate(&self, s: &mut Simulation<T, D>);
     fn momentum(&self, s: &mut Simulation<T, D>);
 }
 
@@ -357,6 +367,24 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
         s.walls = walls;
     }
 
+    fn strain_rate(&self, s: &mut Simulation<T, D>) {
+        let mut shear = std::mem::take(&mut s.fluid.shear);
+        let mut visc = std::mem::take(&mut s.fluid.visc);
+        let fluid = s.fluid_view();
+        strain_rate::run(
+            &self.0,
+            &s.params.bingham,
+            fluid,
+            &s.fluid_grid,
+            wall_view(&s.walls),
+            &s.wall_grid,
+            &mut shear,
+            &mut visc,
+        );
+        s.fluid.shear = shear;
+        s.fluid.visc = visc;
+    }
+
     fn momentum(&self, s: &mut Simulation<T, D>) {
         let k = &self.0;
         let consts = MomentumConsts {
@@ -372,30 +400,47 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
         let walls = wall_view(&s.walls);
         let (fg, wg) = (&s.fluid_grid, &s.wall_grid);
         let p = &s.plan;
-        match (p.laminar_viscosity, p.artificial_viscosity, p.dummy_walls()) {
-            (true, true, true) => {
-                momentum::run::<T, K, D, true, true, true>(k, &consts, fluid, fg, walls, wg, out)
+        let laminar = match (p.laminar_viscosity, p.harmonic_viscosity) {
+            (false, _) => 0u8,
+            (true, false) => 1,
+            (true, true) => 2,
+        };
+        match (laminar, p.artificial_viscosity, p.dummy_walls()) {
+            (0, true, true) => {
+                momentum::run::<T, K, D, 0, true, true>(k, &consts, fluid, fg, walls, wg, out)
             }
-            (true, true, false) => {
-                momentum::run::<T, K, D, true, true, false>(k, &consts, fluid, fg, walls, wg, out)
+            (0, true, false) => {
+                momentum::run::<T, K, D, 0, true, false>(k, &consts, fluid, fg, walls, wg, out)
             }
-            (true, false, true) => {
-                momentum::run::<T, K, D, true, false, true>(k, &consts, fluid, fg, walls, wg, out)
+            (0, false, true) => {
+                momentum::run::<T, K, D, 0, false, true>(k, &consts, fluid, fg, walls, wg, out)
             }
-            (true, false, false) => {
-                momentum::run::<T, K, D, true, false, false>(k, &consts, fluid, fg, walls, wg, out)
+            (0, false, false) => {
+                momentum::run::<T, K, D, 0, false, false>(k, &consts, fluid, fg, walls, wg, out)
             }
-            (false, true, true) => {
-                momentum::run::<T, K, D, false, true, true>(k, &consts, fluid, fg, walls, wg, out)
+            (1, true, true) => {
+                momentum::run::<T, K, D, 1, true, true>(k, &consts, fluid, fg, walls, wg, out)
             }
-            (false, true, false) => {
-                momentum::run::<T, K, D, false, true, false>(k, &consts, fluid, fg, walls, wg, out)
+            (1, true, false) => {
+                momentum::run::<T, K, D, 1, true, false>(k, &consts, fluid, fg, walls, wg, out)
             }
-            (false, false, true) => {
-                momentum::run::<T, K, D, false, false, true>(k, &consts, fluid, fg, walls, wg, out)
+            (1, false, true) => {
+                momentum::run::<T, K, D, 1, false, true>(k, &consts, fluid, fg, walls, wg, out)
             }
-            (false, false, false) => {
-                momentum::run::<T, K, D, false, false, false>(k, &consts, fluid, fg, walls, wg, out)
+            (1, false, false) => {
+                momentum::run::<T, K, D, 1, false, false>(k, &consts, fluid, fg, walls, wg, out)
+            }
+            (_, true, true) => {
+                momentum::run::<T, K, D, 2, true, true>(k, &consts, fluid, fg, walls, wg, out)
+            }
+            (_, true, false) => {
+                momentum::run::<T, K, D, 2, true, false>(k, &consts, fluid, fg, walls, wg, out)
+            }
+            (_, false, true) => {
+                momentum::run::<T, K, D, 2, false, true>(k, &consts, fluid, fg, walls, wg, out)
+            }
+            (_, false, false) => {
+                momentum::run::<T, K, D, 2, false, false>(k, &consts, fluid, fg, walls, wg, out)
             }
         }
         s.fluid.acc = acc;

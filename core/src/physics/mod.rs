@@ -7,6 +7,7 @@ pub mod continuity;
 pub mod dummy_walls;
 pub mod momentum;
 pub mod pair;
+pub mod strain_rate;
 
 use crate::real::{Real, Vector};
 

@@ -22,17 +22,34 @@ pub struct MomentumConsts<T: Real, const D: usize> {
     pub r0: T,
 }
 
+/// mu_a + mu_b for mode 1 and within a material; for mode 2 across materials twice the
+/// harmonic mean, 4 mu_a mu_b / (mu_a + mu_b).
+#[inline(always)]
+fn mu_sum_impl<T: Real, const MODE: u8>(a: T, b: T, same_material: bool) -> T {
+    if MODE == 2 && !same_material {
+        let s = a + b;
+        if s > T::zero() {
+            T::of(4.0) * a * b / s
+        } else {
+            T::zero()
+        }
+    } else {
+        a + b
+    }
+}
+
 /// Acceleration of every fluid particle into `out`.
 ///
-/// `LAMINAR`: Morris viscosity (fluid and walls); `ARTIFICIAL`: Monaghan viscosity between fluid
-/// particles; `DUMMY`: wall particles enter the pressure sum with their extrapolated pressure.
+/// `LAMINAR`: Morris viscosity (fluid and walls): 0 off, 1 with mu_a + mu_b, 2 with twice the
+/// harmonic mean 4 mu_a mu_b / (mu_a + mu_b) for pairs of two materials (DESIGN section 3);
+/// `ARTIFICIAL`: Monaghan viscosity between fluid particles; `DUMMY`: wall particles enter the pressure sum with their extrapolated pressure.
 /// The wall repulsion always acts where walls exist.
 #[allow(clippy::too_many_arguments)]
 pub fn run<
     T: Real,
     K: Kernel<T>,
     const D: usize,
-    const LAMINAR: bool,
+    const LAMINAR: u8,
     const ARTIFICIAL: bool,
     const DUMMY: bool,
 >(
@@ -44,6 +61,7 @@ pub fn run<
     wgrid: &CellGrid<T, D>,
     out: &mut [Vector<T, D>],
 ) {
+    let mu_sum = mu_sum_impl::<T, LAMINAR>;
     out.par_iter_mut()
         .enumerate()
         .with_min_len(MIN_CHUNK)
@@ -54,6 +72,7 @@ pub fn run<
             let inv_rho_a = T::one() / rho_a;
             let p_a = fluid.pres[a];
             let mu_a = fluid.visc[a];
+            let mat_a = fluid.material[a];
             let mut acc = c.gravity;
             fgrid.for_each_neighbour(&xa, fluid.pos, |b, r, r2| {
                 if b == a {
@@ -62,13 +81,13 @@ pub fn run<
                 let f = kernel.f(r2.sqrt());
                 let vol_b = fluid.vol[b];
                 acc += pair::pressure(vol_b, p_a, fluid.pres[b], inv_rho_a, f, &r);
-                if LAMINAR || ARTIFICIAL {
+                if LAMINAR > 0 || ARTIFICIAL {
                     let v_ab = va - fluid.vel[b];
                     let inv_r2e = T::one() / (r2 + c.eps2);
-                    if LAMINAR {
+                    if LAMINAR > 0 {
                         acc += pair::laminar(
                             vol_b,
-                            mu_a + fluid.visc[b],
+                            mu_sum(mu_a, fluid.visc[b], fluid.material[b] == mat_a),
                             inv_rho_a,
                             f,
                             r2,
@@ -96,7 +115,7 @@ pub fn run<
                 if DUMMY {
                     acc += pair::pressure(vol_w, p_a, walls.pres[w], inv_rho_a, f, &r);
                 }
-                if LAMINAR {
+                if LAMINAR > 0 {
                     // No-slip: the wall particle's viscous velocity (its own for repulsive walls).
                     let inv_r2e = T::one() / (r2 + c.eps2);
                     acc += pair::laminar(

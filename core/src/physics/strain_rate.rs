@@ -1,0 +1,125 @@
+//! Strain-rate pass and Bingham effective viscosity (only in scenes with a Bingham material).
+//!
+//! Velocity gradient (gather form): (grad v)_a = sum_b V_b (v_b - v_a) (x) grad_a W_ab, over fluid
+//! neighbours and wall particles (walls with their no-slip velocity, so a Bingham mass feels
+//! the bed). Rate of strain D = (L + L^T) / 2, gamma_dot = sqrt(2 D:D).
+//! Effective viscosity (Papanastasiou 1987, seed eq. 9 regularised):
+//! eta_eff = eta + tau_y (1 - exp(-m gamma_dot)) / gamma_dot, capped at eta_max; its limit at
+//! gamma_dot -> 0 is eta + tau_y m.
+
+use super::{FluidView, MIN_CHUNK, WallView};
+use crate::grid::CellGrid;
+use crate::kernel::Kernel;
+use crate::real::Real;
+use nalgebra::SMatrix;
+use rayon::prelude::*;
+
+/// Bingham constants of a material in the simulation's precision.
+#[derive(Clone, Copy, Debug)]
+pub struct BinghamParams<T> {
+    /// Plastic viscosity eta (Pa s).
+    pub eta: T,
+    /// Yield stress tau_y (Pa).
+    pub tau_y: T,
+    /// Papanastasiou exponent m (s).
+    pub m: T,
+    /// Cap eta_max (Pa s).
+    pub eta_max: T,
+}
+
+impl<T: Real> BinghamParams<T> {
+    /// Effective viscosity at shear rate `gamma_dot` (1/s).
+    #[inline(always)]
+    pub fn effective(&self, gamma_dot: T) -> T {
+        let x = self.m * gamma_dot;
+        // For small m gamma_dot use the series (1 - e^-x)/gamma_dot = m (1 - x/2 + x^2/6): no
+        // cancellation and no division by a vanishing rate.
+        let plastic = if x < T::of(1e-4) {
+            self.tau_y * self.m * (T::one() - x * T::of(0.5) + x * x / T::of(6.0))
+        } else {
+            self.tau_y * (T::one() - (-x).exp()) / gamma_dot
+        };
+        let eta = self.eta + plastic;
+        if eta > self.eta_max {
+            self.eta_max
+        } else {
+            eta
+        }
+    }
+}
+
+/// gamma_dot of every fluid particle; Bingham particles' viscosity set to eta_eff.
+#[allow(clippy::too_many_arguments)]
+pub fn run<T: Real, K: Kernel<T>, const D: usize>(
+    kernel: &K,
+    bingham: &[Option<BinghamParams<T>>],
+    fluid: FluidView<'_, T, D>,
+    fgrid: &CellGrid<T, D>,
+    walls: WallView<'_, T, D>,
+    wgrid: &CellGrid<T, D>,
+    shear: &mut [T],
+    visc: &mut [T],
+) {
+    shear
+        .par_iter_mut()
+        .zip(visc.par_iter_mut())
+        .enumerate()
+        .with_min_len(MIN_CHUNK)
+        .for_each(|(a, (g_out, mu_out))| {
+            let xa = fluid.pos[a];
+            let va = fluid.vel[a];
+            let mut l = SMatrix::<T, D, D>::zeros();
+            fgrid.for_each_neighbour(&xa, fluid.pos, |b, r, r2| {
+                if b == a {
+                    return;
+                }
+                let f = kernel.f(r2.sqrt());
+                l += (fluid.vel[b] - va) * (r * (fluid.vol[b] * f)).transpose();
+            });
+            wgrid.for_each_neighbour(&xa, walls.pos, |w, r, r2| {
+                let f = kernel.f(r2.sqrt());
+                l += (walls.vel_visc[w] - va) * (r * (walls.vol[w] * f)).transpose();
+            });
+            let d = (l + l.transpose()) * T::of(0.5);
+            let gamma = (d.component_mul(&d).sum() * T::of(2.0)).sqrt();
+            *g_out = gamma;
+            if let Some(bp) = &bingham[fluid.material[a] as usize] {
+                *mu_out = bp.effective(gamma);
+            }
+        });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn papanastasiou_limits() {
+        let b = BinghamParams::<f64> {
+            eta: 0.15,
+            tau_y: 750.0,
+            m: 100.0,
+            eta_max: 1e9,
+        };
+        // gamma_dot -> 0: eta + tau_y m
+        assert!((b.effective(0.0) - (0.15 + 75000.0)).abs() < 1e-6);
+        // large rate: eta + tau_y / gamma_dot
+        let g = 1e3;
+        assert!((b.effective(g) - (0.15 + 750.0 / g)).abs() < 1e-9);
+        // both sides of the series switch (m gamma_dot = 1e-4) against the exact law written
+        // with expm1, which has no cancellation
+        for g in [1e-8f64, 0.5e-6, 0.999e-6, 1.001e-6, 2e-6, 1e-2] {
+            let exact = 0.15 + 750.0 * (-(-100.0 * g).exp_m1()) / g;
+            assert!(
+                (b.effective(g) - exact).abs() <= 1e-9 * exact,
+                "gamma_dot {g}: {} vs {exact}",
+                b.effective(g)
+            );
+        }
+        let capped = BinghamParams {
+            eta_max: 1000.0,
+            ..b
+        };
+        assert_eq!(capped.effective(0.0), 1000.0);
+    }
+}
