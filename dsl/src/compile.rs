@@ -8,8 +8,8 @@ use crate::units::{self, Dim, NONE, Quantity, describe};
 use pest::iterators::Pair;
 use slidewave_core::kernel::KernelKind;
 use slidewave_core::scene::{
-    Aabb, FluidMaterial, FluidRegion, Gauge, Numerics, OutputSettings, Profile, RegionShape, Scene,
-    SceneError, Wall, WallModel,
+    Aabb, Bingham, FluidMaterial, FluidRegion, Gauge, Numerics, OutputSettings, Profile,
+    RegionShape, Scene, SceneError, Wall, WallModel,
 };
 use std::collections::HashMap;
 use std::ops::Range;
@@ -470,10 +470,16 @@ pub fn compile(src: &str, file: Pair<Rule>, opts: &CompileOptions) -> Result<Sce
                 let kind = next()
                     .map(|k| (k.as_str().trim().to_string(), span(&k)))
                     .unwrap_or_default();
-                if kind.0 != "newtonian" {
-                    return cx.err(kind.1, format!("`{}` materials are not available in this version", kind.0), "only newtonian fluids run today; bingham soil and rigid slides are being added");
+                if kind.0 == "rigid" {
+                    return cx.err(
+                        kind.1,
+                        "rigid materials are not available in this version",
+                        "rigid slides are being added; use a newtonian or bingham material for now",
+                    );
                 }
-                let (mut density, mut viscosity) = (None, None);
+                let bingham = kind.0 == "bingham";
+                let (mut density, mut viscosity, mut yield_stress, mut m, mut eta_max) =
+                    (None, None, None, None, None);
                 for prop in it.by_ref() {
                     let mut pi = prop.clone().kids();
                     let key = pi
@@ -483,39 +489,21 @@ pub fn compile(src: &str, file: Pair<Rule>, opts: &CompileOptions) -> Result<Sce
                     let val = pi.next().ok_or_else(|| {
                         ScenarioError::at(src, span(&prop), "missing value", None)
                     })?;
-                    match key.as_str() {
-                        "density" => {
-                            density = Some(cx.positive(
-                                val,
-                                units::DENSITY,
-                                "density",
-                                "density 1000 kg/m3",
-                            )?)
-                        }
-                        "viscosity" => {
+                    match (key.as_str(), bingham) {
+                        ("density", _) => density = Some(cx.positive(val, units::DENSITY, "density", "density 1000 kg/m3")?),
+                        ("viscosity", _) => {
                             let vsp = span(&val);
-                            let v = cx.expect(
-                                val,
-                                units::VISCOSITY,
-                                "viscosity",
-                                "viscosity 1.0e-3 Pa.s",
-                            )?;
-                            if v < 0.0 {
-                                return cx.err(
-                                    vsp,
-                                    "viscosity cannot be negative",
-                                    "viscosity 1.0e-3 Pa.s",
-                                );
+                            let v = cx.expect(val, units::VISCOSITY, "viscosity", "viscosity 1.0e-3 Pa.s")?;
+                            if v < 0.0 || (bingham && v == 0.0) {
+                                return cx.err(vsp, "viscosity must be positive (zero is allowed only for a newtonian fluid)", "viscosity 0.15 Pa.s");
                             }
                             viscosity = Some(v);
                         }
-                        other => {
-                            return cx.err(
-                                span(&prop),
-                                format!("unknown property `{other}` of a newtonian material"),
-                                "properties: density, viscosity",
-                            );
-                        }
+                        ("yield_stress", true) => yield_stress = Some(cx.positive(val, units::PRESSURE, "yield_stress", "yield_stress 750 Pa")?),
+                        ("regularisation", true) => m = Some(cx.positive(val, units::TIME, "regularisation (Papanastasiou m)", "regularisation 100 s")?),
+                        ("max_viscosity", true) => eta_max = Some(cx.positive(val, units::VISCOSITY, "max_viscosity", "max_viscosity 1000 Pa.s")?),
+                        (other, false) => return cx.err(span(&prop), format!("unknown property `{other}` of a newtonian material"), "properties: density, viscosity"),
+                        (other, true) => return cx.err(span(&prop), format!("unknown property `{other}` of a bingham material"), "properties: density, viscosity, yield_stress, regularisation, max_viscosity"),
                     }
                 }
                 let density =
@@ -527,11 +515,46 @@ pub fn compile(src: &str, file: Pair<Rule>, opts: &CompileOptions) -> Result<Sce
                             "material water { newtonian density 1000 kg/m3 viscosity 1e-3 Pa.s }",
                         ),
                     };
+                let bingham = if bingham {
+                    let (Some(ty), Some(_)) = (yield_stress, viscosity) else {
+                        return cx.err(sp, "a bingham material needs a viscosity and a yield_stress", "material sand { bingham density 1950 kg/m3 viscosity 0.15 Pa.s yield_stress 750 Pa }");
+                    };
+                    if m.is_none() {
+                        defaults.push(format!(
+                            "{}: regularisation {} s",
+                            id.as_str(),
+                            Bingham::DEFAULT_REGULARISATION
+                        ));
+                    }
+                    if eta_max.is_none() {
+                        defaults.push(format!(
+                            "{}: max_viscosity {} Pa.s",
+                            id.as_str(),
+                            Bingham::DEFAULT_MAX_VISCOSITY
+                        ));
+                    }
+                    let b = Bingham {
+                        yield_stress: ty,
+                        regularisation: m.unwrap_or(Bingham::DEFAULT_REGULARISATION),
+                        max_viscosity: eta_max.unwrap_or(Bingham::DEFAULT_MAX_VISCOSITY),
+                    };
+                    if b.max_viscosity < viscosity.unwrap_or(0.0) {
+                        return cx.err(
+                            sp,
+                            "max_viscosity is below the plastic viscosity",
+                            "max_viscosity must be at least the viscosity",
+                        );
+                    }
+                    Some(b)
+                } else {
+                    None
+                };
                 materials.push(Material {
                     fluid: FluidMaterial {
                         name: id.as_str().to_string(),
                         density,
                         viscosity: viscosity.unwrap_or(0.0),
+                        bingham,
                     },
                     span: sp,
                 });
@@ -666,6 +689,7 @@ pub fn compile(src: &str, file: Pair<Rule>, opts: &CompileOptions) -> Result<Sce
                         name: "water".into(),
                         density: DEFAULT_WATER.0,
                         viscosity: DEFAULT_WATER.1,
+                        bingham: None,
                     });
                     fluids.len() - 1
                 }

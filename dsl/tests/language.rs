@@ -170,10 +170,22 @@ fn errors_name_line_and_column() {
     );
     // models not available yet
     error_at(
-        &format!("{BASE}material s {{ bingham density 1950 kg/m3 }}\n"),
+        &format!("{BASE}material s {{ rigid density 1950 kg/m3 }}\n"),
         6,
         14,
         "not available",
+    );
+    error_at(
+        &format!("{BASE}material s {{ bingham density 1950 kg/m3 viscosity 0.15 Pa.s }}\n"),
+        6,
+        1,
+        "yield_stress",
+    );
+    error_at(
+        &format!("{BASE}material s {{ bingham density 1950 kg/m3 yield_stress 750 Pa.s }}\n"),
+        6,
+        54,
+        "needs a pressure",
     );
     // size refused before allocation, with the estimate
     let e = fails(
@@ -184,6 +196,29 @@ fn errors_name_line_and_column() {
         e.message.contains("particles") && e.message.contains("above the limit"),
         "{}",
         e.message
+    );
+}
+
+#[test]
+fn bingham_materials() {
+    let s = ok(&format!(
+        "{BASE}material sand {{ bingham density 1950 kg/m3 viscosity 0.15 Pa.s yield_stress 750 Pa regularisation 50 s max_viscosity 1e4 Pa.s }}\nregion sand box (0.5, 0) (1.5, 0.5)\nmaterial mud {{ bingham density 1600 kg/m3 viscosity 1 Pa.s yield_stress 10 Pa }}\nregion mud box (2, 0) (3, 0.5)\nwater level 1 m\n"
+    ));
+    let b = s.scene.fluids[0].bingham.expect("bingham");
+    assert_eq!(
+        (b.yield_stress, b.regularisation, b.max_viscosity),
+        (750.0, 50.0, 1e4)
+    );
+    let d = s.scene.fluids[1].bingham.expect("bingham");
+    assert_eq!(
+        (d.regularisation, d.max_viscosity),
+        (100.0, 1000.0),
+        "documented defaults"
+    );
+    assert!(
+        s.defaults
+            .iter()
+            .any(|x| x.contains("mud: regularisation 100 s"))
     );
 }
 
