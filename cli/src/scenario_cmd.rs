@@ -217,10 +217,14 @@ fn summary<T: Real, const D: usize>(scene: &Scene) -> Result<String, String> {
         scene.domain.min, scene.domain.max
     );
     for (f, n) in scene.fluids.iter().zip(&counts) {
-        s += &format!(
-            "  {:<12} {:>10}  (newtonian, {} kg/m3, {} Pa.s)\n",
-            f.name, n, f.density, f.viscosity
-        );
+        let law = match &f.bingham {
+            Some(b) => format!(
+                "bingham, {} kg/m3, eta {} Pa.s, tau_y {} Pa, m {} s, eta_max {} Pa.s",
+                f.density, f.viscosity, b.yield_stress, b.regularisation, b.max_viscosity
+            ),
+            None => format!("newtonian, {} kg/m3, {} Pa.s", f.density, f.viscosity),
+        };
+        s += &format!("  {:<12} {:>10}  ({law})\n", f.name, n);
     }
     s += &format!(
         "  {:<12} {:>10}\n  {:<12} {:>10}\n",
