@@ -1,10 +1,10 @@
 //! `slidewave example NAME`: the bundled cases, built in code, run with output.
 
 use crate::Precision;
-use crate::solve::{SolveError, progress_printer, solve};
+use crate::solve::{progress_printer, report_outcome, solve};
 use clap::ValueEnum;
 use slidewave_core::cases;
-use slidewave_core::runner::{RunError, RunOptions};
+use slidewave_core::runner::RunOptions;
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -61,36 +61,8 @@ pub fn run(
     let mut silent = |_: &slidewave_core::runner::Progress| {};
     let progress: &mut (dyn FnMut(&slidewave_core::runner::Progress) + Send) =
         if quiet { &mut silent } else { &mut printer };
-    match solve(&scene, precision, &opts, &mut on_build, progress) {
-        Ok(o) => {
-            let r = &o.report;
-            println!(
-                "done: {} steps to t = {:.4} s in {:.2} s ({:.3e} particle-steps/s, {} threads); dt mostly by the {} limit",
-                r.steps,
-                r.simulated_time,
-                r.wall_seconds,
-                r.particle_steps_per_second,
-                r.threads,
-                r.dt.governing
-            );
-            println!("output: {}", out.display());
-            ExitCode::SUCCESS
-        }
-        Err(SolveError::Build(e)) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
-        }
-        Err(SolveError::Run(RunError::Health { error, .. })) => {
-            eprintln!("error: the run stopped: {error}");
-            eprintln!(
-                "the snapshots written before the failure and run.json are in {}",
-                out.display()
-            );
-            ExitCode::from(1)
-        }
-        Err(SolveError::Run(e)) => {
-            eprintln!("error: {e}");
-            ExitCode::from(1)
-        }
-    }
+    report_outcome(
+        solve(&scene, precision, &opts, &mut on_build, progress),
+        out,
+    )
 }

@@ -1,9 +1,9 @@
 //! `slidewave run FILE` and `slidewave check FILE`.
 
 use crate::Precision;
-use crate::solve::{SolveError, progress_printer, solve};
+use crate::solve::{progress_printer, report_outcome, solve};
 use indicatif::{ProgressBar, ProgressStyle};
-use slidewave_core::runner::{Progress, RunError, RunOptions};
+use slidewave_core::runner::{Progress, RunOptions};
 use slidewave_core::{Real, Scene, build};
 use slidewave_dsl::{CompileOptions, Scenario, compile};
 use std::io::IsTerminal;
@@ -157,38 +157,7 @@ pub fn run(
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    match result {
-        Ok(o) => {
-            let r = &o.report;
-            println!(
-                "done: {} steps to t = {:.4} s in {:.2} s ({:.3e} particle-steps/s, {} threads); dt mostly by the {} limit",
-                r.steps,
-                r.simulated_time,
-                r.wall_seconds,
-                r.particle_steps_per_second,
-                r.threads,
-                r.dt.governing
-            );
-            println!("output: {}", out.display());
-            ExitCode::SUCCESS
-        }
-        Err(SolveError::Build(e)) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
-        }
-        Err(SolveError::Run(RunError::Health { error, .. })) => {
-            eprintln!("error: the run stopped: {error}");
-            eprintln!(
-                "the snapshots written before the failure, gauges.csv and run.json are in {}",
-                out.display()
-            );
-            ExitCode::from(1)
-        }
-        Err(SolveError::Run(e)) => {
-            eprintln!("error: {e}");
-            ExitCode::from(1)
-        }
-    }
+    report_outcome(result, out)
 }
 
 fn summary<T: Real, const D: usize>(scene: &Scene) -> Result<String, String> {

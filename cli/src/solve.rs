@@ -2,7 +2,7 @@
 
 use crate::Precision;
 use slidewave_core::runner::{Progress, RunError, RunOptions, RunReport, run};
-use slidewave_core::{BuildError, Real, Scene, Simulation, build};
+use slidewave_core::{BuildError, Real, Scene, build};
 
 /// What a finished (or failed) run hands back besides its report.
 pub struct Outcome {
@@ -18,15 +18,6 @@ pub enum SolveError {
     Build(BuildError),
     /// The run stopped (health check or I/O).
     Run(RunError),
-}
-
-fn front<T: Real, const D: usize>(sim: &Simulation<T, D>) -> f64 {
-    sim.fluid
-        .pos
-        .iter()
-        .map(|p| p[0].to_f64())
-        .fold(f64::NEG_INFINITY, f64::max)
-        + 0.5 * sim.params.dp
 }
 
 fn solve_typed<T: Real, const D: usize>(
@@ -51,7 +42,7 @@ fn solve_typed<T: Real, const D: usize>(
     let report = run(&mut sim, opts, progress).map_err(SolveError::Run)?;
     Ok(Outcome {
         report,
-        front: front(&sim),
+        front: sim.front(),
     })
 }
 
@@ -90,6 +81,48 @@ pub fn progress_printer(every: f64) -> impl FnMut(&Progress) + Send {
                 "  t = {:.4} / {:.4} s  step {}  {:.3e} particle-steps/s  elapsed {:.1} s  ETA {:.1} s",
                 p.time, p.until, p.steps, p.particle_steps_per_second, p.elapsed, eta
             );
+        }
+    }
+}
+
+/// Prints the outcome of a run and maps it to the exit code: 0 completed, 1 the run stopped
+/// (health check or output error), 2 the scene could not be built.
+pub fn report_outcome(
+    result: Result<Outcome, SolveError>,
+    out: &std::path::Path,
+) -> std::process::ExitCode {
+    use slidewave_core::runner::RunError;
+    use std::process::ExitCode;
+    match result {
+        Ok(o) => {
+            let r = &o.report;
+            println!(
+                "done: {} steps to t = {:.4} s in {:.2} s ({:.3e} particle-steps/s, {} threads); dt mostly by the {} limit",
+                r.steps,
+                r.simulated_time,
+                r.wall_seconds,
+                r.particle_steps_per_second,
+                r.threads,
+                r.dt.governing
+            );
+            println!("output: {}", out.display());
+            ExitCode::SUCCESS
+        }
+        Err(SolveError::Build(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+        Err(SolveError::Run(RunError::Health { error, .. })) => {
+            eprintln!("error: the run stopped: {error}");
+            eprintln!(
+                "the output written before the failure (snapshots, gauges.csv, run.json) is in {}",
+                out.display()
+            );
+            ExitCode::from(1)
+        }
+        Err(SolveError::Run(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
         }
     }
 }

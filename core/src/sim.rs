@@ -299,6 +299,17 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         }
     }
 
+    /// Front position along x (m): the largest particle x plus half a spacing (the particle's
+    /// extent), so that the initial front of a column of width a is exactly a.
+    pub fn front(&self) -> f64 {
+        self.fluid
+            .pos
+            .iter()
+            .map(|p| p[0].to_f64())
+            .fold(f64::NEG_INFINITY, f64::max)
+            + 0.5 * self.params.dp
+    }
+
     /// Largest particle speed (m/s).
     pub fn max_speed(&self) -> f64 {
         self.fluid

@@ -38,15 +38,9 @@ pub fn martin_moyce() -> Vec<FrontPoint> {
         .collect()
 }
 
-/// Front position: the largest x of any fluid particle plus half a spacing (the particle's
-/// extent), so that the initial front of a column of width a is exactly a.
+/// Front position (see `Simulation::front`).
 pub fn front<T: Real, const D: usize>(sim: &Simulation<T, D>) -> f64 {
-    sim.fluid
-        .pos
-        .iter()
-        .map(|p| p[0].to_f64())
-        .fold(f64::NEG_INFINITY, f64::max)
-        + 0.5 * sim.params.dp
+    sim.front()
 }
 
 /// Runs to `until` on `threads` threads without output.
