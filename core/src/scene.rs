@@ -476,6 +476,16 @@ pub enum SceneError {
         /// The limit.
         limit: u64,
     },
+    /// The domain needs more neighbour-grid cells than allowed.
+    #[error(
+        "the domain needs about {cells} neighbour-grid cells (one per kernel support), above {limit}: shrink the domain to where the flow goes or use a coarser spacing"
+    )]
+    TooManyCells {
+        /// Estimated cells.
+        cells: u64,
+        /// The limit.
+        limit: u64,
+    },
     /// A periodic axis too short for the kernel.
     #[error(
         "periodic axis {axis} is {len} m long; it must hold at least 3 kernel supports ({need} m)"
@@ -770,6 +780,18 @@ impl Scene {
         }
         if n.max_speed.is_none() && self.gravity[dim - 1] == 0.0 {
             return Err(SceneError::NoSpeedScale);
+        }
+        // The neighbour grid has one cell per kernel support over the whole domain: a huge
+        // domain around a small fluid region would allocate it even with few particles.
+        let cells: f64 = (0..dim)
+            .map(|d| self.domain.len(d) / support + 2.0)
+            .product();
+        let cell_limit = (4 * n.max_particles).max(10_000_000) as f64;
+        if cells > cell_limit {
+            return Err(SceneError::TooManyCells {
+                cells: cells.min(u64::MAX as f64) as u64,
+                limit: cell_limit as u64,
+            });
         }
         let estimate = self.estimate_particles();
         if estimate > n.max_particles {

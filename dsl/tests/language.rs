@@ -187,16 +187,22 @@ fn errors_name_line_and_column() {
         54,
         "needs a pressure",
     );
-    // size refused before allocation, with the estimate
+    // size refused before allocation, with the estimate: particles at the spacing line...
     let e = fails(
-        "dimension 3\nspacing 1 mm\nduration 1 s\ndomain (0,0,0) (100,100,10)\nwater level 5 m\n",
+        "dimension 3\nspacing 1 cm\nduration 1 s\ndomain (0,0,0) (10,10,2)\nwater level 1.5 m\n",
     );
-    assert_eq!((e.line, e.column), (2, 1));
+    assert_eq!((e.line, e.column), (2, 1), "{e}");
     assert!(
         e.message.contains("particles") && e.message.contains("above the limit"),
         "{}",
         e.message
     );
+    // ...and the neighbour grid of a vast domain around a tiny region at the domain line
+    let e = fails(
+        "dimension 2\nspacing 1 mm\nduration 1 s\ndomain (0,0) (1e5, 1e5)\nmaterial w { newtonian density 1000 kg/m3 }\nregion w box (0,0) (0.1, 0.1)\n",
+    );
+    assert_eq!((e.line, e.column), (4, 1), "{e}");
+    assert!(e.message.contains("grid cells"), "{}", e.message);
 }
 
 #[test]
