@@ -1,0 +1,29 @@
+# Rzadkiewicz, Mariotti & Heinrich (1997): an underwater sand slide on a 45 degree slope
+# (seed section 3.2, Table 3). The sand is a Bingham fluid; the water Newtonian.
+# Status: the physics runs with explicit viscosity; the validation against the paper's
+# profiles, the soil-surface profile gauge and the implicit viscous step are still to come
+# (issue 4), so treat results as provisional.
+scenario "rzadkiewicz-1997-sand"
+dimension 2
+spacing 0.02 m
+duration 0.8 s
+
+let depth = 1.6 m
+let side  = 0.65 m            # legs of the triangular sand mass
+
+# The slope z = depth - x runs from the water line at x = 0 down to the flat bed at x = depth.
+domain (0, 0) (4.5 m, 2.0 m) walls right bottom
+bathymetry polyline (-0.1, depth + 0.1 m) (depth, 0) (4.6, 0)
+water level depth
+
+material water { newtonian density 1000 kg/m3 viscosity 1.7e-3 Pa.s }
+material sand  { bingham density 1950 kg/m3 viscosity 0.15 Pa.s yield_stress 750 Pa }
+
+# Right triangle: its top edge at the water line, its hypotenuse on the slope.
+slide sand triangle (0, depth) (side, depth) (side, depth - side)
+
+gauge surface at x = 1.0 m
+gauge surface at x = 2.0 m
+gauge surface at x = 3.0 m
+profile surface from x = 0.1 m to 4.4 m points 44 at t = 0.4 s, 0.8 s
+output vtk every 0.02 s
