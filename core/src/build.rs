@@ -157,7 +157,6 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
             .iter()
             .map(|f| T::of(f.density / (c0 * c0)))
             .collect(),
-        material_names: scene.fluids.iter().map(|f| f.name.clone()).collect(),
         gravity: vector_from::<T, D>(&scene.gravity),
         hydro_gravity: Vector::<T, D>::from_fn(|d, _| {
             if d == D - 1 {

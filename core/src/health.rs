@@ -85,34 +85,30 @@ pub struct HealthInput<'a, T: Real, const D: usize> {
     pub band: [f64; 2],
 }
 
+/// The fault of particle `i`, if it has one (checked in this order).
+fn fault<T: Real, const D: usize>(h: &HealthInput<'_, T, D>, i: usize) -> Option<Fault> {
+    let x = &h.pos[i];
+    if !(x.iter().all(|c| c.finite()) && h.vel[i].iter().all(|c| c.finite()) && h.rho[i].finite()) {
+        return Some(Fault::NotFinite);
+    }
+    if (0..D).any(|d| x[d] < h.min[d] || x[d] > h.max[d]) {
+        return Some(Fault::OutOfDomain);
+    }
+    let ratio = (h.rho[i] / h.rho0[h.material[i] as usize]).to_f64();
+    if !(ratio >= h.band[0] && ratio <= h.band[1]) {
+        return Some(Fault::Density {
+            ratio,
+            band: h.band,
+        });
+    }
+    None
+}
+
 /// Index and fault of the first unhealthy particle, if any.
 pub fn check<T: Real, const D: usize>(h: &HealthInput<'_, T, D>) -> Option<(usize, Fault)> {
-    let lo = T::of(h.band[0]);
-    let hi = T::of(h.band[1]);
     let first = (0..h.pos.len())
         .into_par_iter()
         .with_min_len(1024)
-        .position_first(|i| {
-            let x = &h.pos[i];
-            let v = &h.vel[i];
-            let ratio = h.rho[i] / h.rho0[h.material[i] as usize];
-            !(x.iter().all(|c| c.finite()) && v.iter().all(|c| c.finite()) && h.rho[i].finite())
-                || (0..D).any(|d| x[d] < h.min[d] || x[d] > h.max[d])
-                || !(ratio >= lo && ratio <= hi)
-        })?;
-    let x = &h.pos[first];
-    let fault = if !(x.iter().all(|c| c.finite())
-        && h.vel[first].iter().all(|c| c.finite())
-        && h.rho[first].finite())
-    {
-        Fault::NotFinite
-    } else if (0..D).any(|d| x[d] < h.min[d] || x[d] > h.max[d]) {
-        Fault::OutOfDomain
-    } else {
-        Fault::Density {
-            ratio: (h.rho[first] / h.rho0[h.material[first] as usize]).to_f64(),
-            band: h.band,
-        }
-    };
-    Some((first, fault))
+        .position_first(|i| fault(h, i).is_some())?;
+    fault(h, first).map(|f| (first, f))
 }

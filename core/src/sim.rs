@@ -41,8 +41,6 @@ pub struct Params<T: Real, const D: usize> {
     pub bingham: Vec<Option<BinghamParams<T>>>,
     /// rho0 / c0^2 per material.
     pub hydro: Vec<T>,
-    /// Material names.
-    pub material_names: Vec<String>,
     /// Body acceleration (m/s2).
     pub gravity: Vector<T, D>,
     /// Vertical part of the body acceleration, the only part a still fluid can balance by a
@@ -155,11 +153,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         }
     }
 
-    /// Computes accelerations (and wall states) for the current state; called once by the
-    /// builder so the first kick has a^0, and usable after external changes to the state.
-    pub fn prime(&mut self) {
-        self.fluid_grid.rebuild(&self.fluid.pos);
-        self.update_pressure();
+    /// Wall states (dummy walls), effective viscosities (Bingham) and accelerations for the
+    /// current positions, densities and velocities: the second half of every step.
+    fn forces(&mut self) {
         self.with_kernel(|s, k| {
             if s.plan.dummy_walls() {
                 k.walls(s);
@@ -169,6 +165,14 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             }
             k.momentum(s);
         });
+    }
+
+    /// Computes accelerations (and wall states) for the current state; called once by the
+    /// builder so the first kick has a^0, and usable after external changes to the state.
+    pub fn prime(&mut self) {
+        self.fluid_grid.rebuild(&self.fluid.pos);
+        self.update_pressure();
+        self.forces();
         self.next_dt = self.dt_limits().choose();
     }
 
@@ -247,15 +251,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 .for_each(|(r, d)| *r += *d * dt);
         }
         self.update_pressure();
-        self.with_kernel(|s, k| {
-            if s.plan.dummy_walls() {
-                k.walls(s);
-            }
-            if s.plan.bingham {
-                k.strain_rate(s);
-            }
-            k.momentum(s);
-        });
+        self.forces();
 
         // Second kick.
         {
