@@ -5,10 +5,11 @@ use crate::eos::{Tait, hydrostatic_density};
 use crate::geometry::{place_fluid, place_walls};
 use crate::grid::CellGrid;
 use crate::particles::{FluidParticles, WallParticles};
+use crate::physics::implicit_viscosity::SolveStats;
 use crate::physics::strain_rate::BinghamParams;
 use crate::plan::ModelPlan;
 use crate::real::{Real, Vector, vector_from};
-use crate::scene::{Scene, SceneError, WallModel};
+use crate::scene::{Scene, SceneError, ViscousSolver, WallModel};
 use crate::sim::{Params, Simulation};
 use crate::timestep::{DtLimit, DtStats};
 use thiserror::Error;
@@ -185,18 +186,24 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
         max_speed,
         wall_rho0: T::of(wall_rho0),
     };
+    let mut plan = ModelPlan::for_scene(scene);
+    if plan.laminar_viscosity && n.viscous_solver == ViscousSolver::Auto && nu_max > 0.0 {
+        // Implicit pays for itself once the explicit viscous limit is below the acoustic one.
+        plan.implicit_viscosity = n.viscous_coef * h * h / nu_max < n.cfl * h / c0;
+    }
     let mut sim = Simulation {
         name: scene.name.clone(),
         fluid,
         walls,
         params,
-        plan: ModelPlan::for_scene(scene),
+        plan,
         fluid_grid,
         wall_grid,
         time: 0.0,
         steps: 0,
         next_dt: (0.0, DtLimit::Cfl),
         dt_stats: DtStats::default(),
+        viscous_stats: SolveStats::default(),
     };
     sim.prime();
     Ok(sim)

@@ -250,6 +250,38 @@ impl BinghamPoiseuille {
         self.gradient() * (h - y0).powi(2) / (2.0 * self.mu)
     }
 
+    /// Centre-line velocity of the steady flow of the regularised law itself (m/s): the shear
+    /// stress is G |y|, the shear rate solves tau = eta_eff(gamma_dot) gamma_dot (Papanastasiou,
+    /// capped at eta_max; monotone, so bisection), and u(0) = integral of gamma_dot from the
+    /// centre to the wall (midpoint rule, 4000 intervals; converged to 1e-6 relative). This is
+    /// what the discrete model should converge to; `plug_velocity` is the ideal Bingham limit
+    /// m -> infinity, which the regularised law misses by about tau_y / (G h m) relative.
+    pub fn regularised_centre_velocity(&self) -> f64 {
+        let law = crate::physics::strain_rate::BinghamParams::<f64> {
+            eta: self.mu,
+            tau_y: self.tau_y,
+            m: self.m,
+            eta_max: self.eta_max,
+        };
+        let rate = |tau: f64| {
+            let (mut lo, mut hi) = (0.0, tau / self.mu + 1.0);
+            for _ in 0..100 {
+                let mid = 0.5 * (lo + hi);
+                if law.effective(mid) * mid > tau {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            0.5 * (lo + hi)
+        };
+        let n = 4000;
+        let dy = self.half_width / n as f64;
+        (0..n)
+            .map(|i| rate(self.gradient() * (i as f64 + 0.5) * dy) * dy)
+            .sum()
+    }
+
     /// Exact velocity at distance `y` from the centre line (m/s).
     pub fn velocity(&self, y: f64) -> f64 {
         let (h, y0, g) = (self.half_width, self.plug_half_width(), self.gradient());
@@ -280,5 +312,39 @@ impl BinghamPoiseuille {
         });
         s.numerics.max_speed = Some(self.plug_velocity());
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::BinghamPoiseuille;
+
+    fn channel(tau_y: f64, m: f64, eta_max: f64) -> BinghamPoiseuille {
+        BinghamPoiseuille {
+            half_width: 0.05,
+            rho: 1000.0,
+            mu: 1.0,
+            tau_y,
+            force: 0.1,
+            m,
+            eta_max,
+        }
+    }
+
+    #[test]
+    fn regularised_solution_has_the_right_limits() {
+        // No yield stress: Newtonian G h^2 / (2 mu).
+        let c = channel(0.0, 100.0, 1e9);
+        let newtonian = c.gradient() * 0.05f64.powi(2) / 2.0;
+        assert!((c.regularised_centre_velocity() - newtonian).abs() < 1e-6 * newtonian);
+        // m -> infinity: the ideal Bingham plug velocity, approached like 1/m.
+        let gap = |m: f64| {
+            let c = channel(2.0, m, 1e12);
+            (c.regularised_centre_velocity() - c.plug_velocity()) / c.plug_velocity()
+        };
+        let (g100, g1e4) = (gap(100.0), gap(1e4));
+        assert!(g100 > 0.0 && g1e4 > 0.0, "the regularised plug is faster");
+        assert!(g1e4 < 1e-4, "gap at m = 1e4: {g1e4}");
+        assert!((g100 / g1e4 - 100.0).abs() < 5.0, "1/m: {g100} vs {g1e4}");
     }
 }

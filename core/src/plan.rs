@@ -1,7 +1,7 @@
 //! The model plan: which terms a scene needs, decided once at build time. Passes that a scene
 //! does not need are not run at all.
 
-use crate::scene::{Scene, WallModel};
+use crate::scene::{Scene, ViscousSolver, WallModel};
 use serde::Serialize;
 use std::fmt;
 
@@ -24,6 +24,9 @@ pub struct ModelPlan {
     pub phases: usize,
     /// Strain-rate pass and Bingham effective viscosity: some material is Bingham.
     pub bingham: bool,
+    /// Laminar viscosity by the implicit (backward Euler) step instead of in the momentum sum.
+    /// `for_scene` sets it for `ViscousSolver::Implicit`; the builder decides `Auto`.
+    pub implicit_viscosity: bool,
     /// Harmonic mean of the two viscosities in the laminar term for pairs of two materials.
     pub harmonic_viscosity: bool,
     /// Periodic axes.
@@ -41,6 +44,8 @@ impl ModelPlan {
             wall_model: scene.numerics.wall_model,
             phases: scene.fluids.len(),
             bingham: scene.fluids.iter().any(|f| f.bingham.is_some()),
+            implicit_viscosity: scene.fluids.iter().any(|f| f.viscosity > 0.0)
+                && scene.numerics.viscous_solver == ViscousSolver::Implicit,
             harmonic_viscosity: scene.fluids.len() > 1,
             periodic: scene.periodic.clone(),
         }
@@ -65,8 +70,13 @@ impl fmt::Display for ModelPlan {
         writeln!(f, "  pressure gradient + body force          on")?;
         writeln!(
             f,
-            "  laminar viscosity (Morris 1997)         {}{}",
+            "  laminar viscosity (Morris 1997)         {}{}{}",
             on(self.laminar_viscosity),
+            match (self.laminar_viscosity, self.implicit_viscosity) {
+                (false, _) => "",
+                (true, true) => ", implicit (backward Euler, CG)",
+                (true, false) => ", explicit",
+            },
             if self.harmonic_viscosity {
                 ", harmonic mean across phases"
             } else {

@@ -6,6 +6,7 @@ use crate::health::HealthError;
 use crate::io::atomic::write_string_atomic;
 use crate::io::pvd::PvdCollection;
 use crate::output::{write_fluid_snapshot, write_wall_snapshot};
+use crate::physics::implicit_viscosity::SolveStats;
 use crate::plan::ModelPlan;
 use crate::real::Real;
 use crate::scene::{Gauge, Profile, Scene};
@@ -91,6 +92,17 @@ pub struct DtReport {
     pub governing: String,
 }
 
+/// How the viscous term was integrated, as written to run.json.
+#[derive(Clone, Debug, Serialize)]
+pub struct ViscosityReport {
+    /// "explicit", "implicit" or "none" (no laminar viscosity).
+    pub solver: String,
+    /// Some material has a viscosity, so the explicit limit exists (whether or not it applied).
+    pub explicit_limit: bool,
+    /// Statistics of the implicit solves (CG iterations, residuals, failures).
+    pub implicit: Option<SolveStats>,
+}
+
 /// The content of run.json.
 #[derive(Clone, Debug, Serialize)]
 pub struct RunReport {
@@ -128,6 +140,8 @@ pub struct RunReport {
     pub dt: DtReport,
     /// Model plan.
     pub plan: ModelPlan,
+    /// Viscous time integration and its solver statistics.
+    pub viscosity: ViscosityReport,
     /// Snapshots written.
     pub snapshots: usize,
     /// "completed" or the failure message.
@@ -193,6 +207,21 @@ fn report<T: Real, const D: usize>(
             governing: format!("{:?}", sim.dt_stats.governing()).to_lowercase(),
         },
         plan: sim.plan.clone(),
+        viscosity: ViscosityReport {
+            solver: if sim.plan.implicit_viscosity {
+                "implicit"
+            } else if sim.plan.laminar_viscosity {
+                "explicit"
+            } else {
+                "none"
+            }
+            .to_string(),
+            explicit_limit: sim.params.nu_max > 0.0,
+            implicit: sim
+                .plan
+                .implicit_viscosity
+                .then(|| sim.viscous_stats.clone()),
+        },
         snapshots,
         status,
     }

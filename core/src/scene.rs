@@ -294,6 +294,20 @@ pub enum WallModel {
     Dummy,
 }
 
+/// How the laminar viscous term is integrated in time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum ViscousSolver {
+    /// Implicit when the explicit viscous limit C_v h^2 rho / eta_max at the start is smaller
+    /// than the CFL limit C h / c0, explicit otherwise (the default).
+    #[default]
+    Auto,
+    /// Explicit, inside the momentum sum; dt obeys the viscous limit.
+    Explicit,
+    /// Backward Euler, a linear solve after the explicit forces; no viscous dt limit
+    /// (`physics::implicit_viscosity`).
+    Implicit,
+}
+
 /// Numerical parameters with their documented defaults.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Numerics {
@@ -304,6 +318,8 @@ pub struct Numerics {
     pub kernel: KernelKind,
     /// Wall model (default dummy particles with repulsive backstop).
     pub wall_model: WallModel,
+    /// Time integration of the laminar viscosity (default auto).
+    pub viscous_solver: ViscousSolver,
     /// Expected largest flow speed (m/s). Default sqrt(2 g H) with H the fluid's height.
     pub max_speed: Option<f64>,
     /// Ratio c0 / max_speed (default 10: density varies about 1%).
@@ -334,6 +350,7 @@ impl Default for Numerics {
             h_over_dp: 1.5,
             kernel: KernelKind::WendlandC2,
             wall_model: WallModel::Dummy,
+            viscous_solver: ViscousSolver::Auto,
             max_speed: None,
             sound_speed_factor: 10.0,
             cfl: 0.25,

@@ -16,6 +16,7 @@ use crate::health::{self, HealthError, HealthInput};
 use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
 use crate::particles::{FluidParticles, WallParticles};
 use crate::physics::continuity::{self, ContinuityConsts};
+use crate::physics::implicit_viscosity::{self, SolveStats};
 use crate::physics::momentum::{self, MomentumConsts};
 use crate::physics::strain_rate::{self, BinghamParams};
 use crate::physics::{FluidView, WallView, dummy_walls};
@@ -99,6 +100,8 @@ pub struct Simulation<T: Real, const D: usize> {
     pub next_dt: (f64, DtLimit),
     /// Statistics of the steps taken.
     pub dt_stats: DtStats,
+    /// Statistics of the implicit viscous solves (empty when viscosity is explicit).
+    pub viscous_stats: SolveStats,
 }
 
 impl<T: Real, const D: usize> Simulation<T, D> {
@@ -197,7 +200,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             } else {
                 f64::INFINITY
             },
-            viscous: if self.params.nu_max > 0.0 {
+            viscous: if self.params.nu_max > 0.0 && !self.plan.implicit_viscosity {
                 cv * h * h / self.params.nu_max
             } else {
                 f64::INFINITY
@@ -261,6 +264,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 .with_min_len(4096)
                 .for_each(|(v, a)| *v += a * half);
         }
+        if self.plan.implicit_viscosity {
+            self.with_kernel(|s, k| k.implicit_viscosity(s, dt_f));
+        }
         self.time += dt_f;
         self.steps += 1;
         self.dt_stats.record(dt_f, limit);
@@ -323,6 +329,7 @@ trait KernelDispatch<T: Real, const D: usize> {
     fn walls(&self, s: &mut Simulation<T, D>);
     fn strain_rate(&self, s: &mut Simulation<T, D>);
     fn momentum(&self, s: &mut Simulation<T, D>);
+    fn implicit_viscosity(&self, s: &mut Simulation<T, D>, dt: f64);
 }
 
 struct Dispatch<K>(K);
@@ -407,7 +414,10 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
         let walls = wall_view(&s.walls);
         let (fg, wg) = (&s.fluid_grid, &s.wall_grid);
         let p = &s.plan;
-        let laminar = match (p.laminar_viscosity, p.harmonic_viscosity) {
+        let laminar = match (
+            p.laminar_viscosity && !p.implicit_viscosity,
+            p.harmonic_viscosity,
+        ) {
             (false, _) => 0u8,
             (true, false) => 1,
             (true, true) => 2,
@@ -451,6 +461,25 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
             }
         }
         s.fluid.acc = acc;
+    }
+
+    fn implicit_viscosity(&self, s: &mut Simulation<T, D>, dt: f64) {
+        let eps2 = T::of(0.01 * s.params.h * s.params.h);
+        let mut stats = std::mem::take(&mut s.viscous_stats);
+        let fluid = s.fluid_view();
+        let walls = wall_view(&s.walls);
+        let (fg, wg) = (&s.fluid_grid, &s.wall_grid);
+        let vel = if s.plan.harmonic_viscosity {
+            implicit_viscosity::solve::<T, K, D, 2>(
+                &self.0, eps2, dt, fluid, fg, walls, wg, &mut stats,
+            )
+        } else {
+            implicit_viscosity::solve::<T, K, D, 1>(
+                &self.0, eps2, dt, fluid, fg, walls, wg, &mut stats,
+            )
+        };
+        s.fluid.vel = vel;
+        s.viscous_stats = stats;
     }
 }
 

@@ -9,7 +9,7 @@ use pest::iterators::Pair;
 use slidewave_core::kernel::KernelKind;
 use slidewave_core::scene::{
     Aabb, Bingham, FluidMaterial, FluidRegion, Gauge, Numerics, OutputSettings, Profile,
-    RegionShape, Scene, SceneError, Wall, WallModel,
+    RegionShape, Scene, SceneError, ViscousSolver, Wall, WallModel,
 };
 use std::collections::HashMap;
 use std::ops::Range;
@@ -1169,27 +1169,54 @@ fn read_bathymetry(cx: &Ctx, fname: &str, dim: usize, sp: Range<usize>) -> Resul
 fn set(cx: &mut Ctx, n: &mut Numerics, key: (String, Range<usize>), val: Pair<Rule>) -> Result<()> {
     let vsp = span(&val);
     if val.as_rule() == Rule::word {
-        return match key.0.as_str() {
-            "wall_model" => {
-                n.wall_model = if val.as_str() == "repulsive" {
-                    WallModel::Repulsive
-                } else {
-                    WallModel::Dummy
-                };
+        let word = val.as_str();
+        return match (key.0.as_str(), word) {
+            ("wall_model", "repulsive") => {
+                n.wall_model = WallModel::Repulsive;
                 Ok(())
             }
+            ("wall_model", "dummy") => {
+                n.wall_model = WallModel::Dummy;
+                Ok(())
+            }
+            ("wall_model", _) => cx.err(
+                vsp,
+                format!("unknown wall model `{word}`"),
+                "set wall_model dummy (or repulsive)",
+            ),
+            ("viscosity", "auto") => {
+                n.viscous_solver = ViscousSolver::Auto;
+                Ok(())
+            }
+            ("viscosity", "explicit") => {
+                n.viscous_solver = ViscousSolver::Explicit;
+                Ok(())
+            }
+            ("viscosity", "implicit") => {
+                n.viscous_solver = ViscousSolver::Implicit;
+                Ok(())
+            }
+            ("viscosity", _) => cx.err(
+                vsp,
+                format!("unknown viscosity solver `{word}`"),
+                "set viscosity implicit (or explicit, auto)",
+            ),
             _ => cx.err(
                 vsp,
                 format!("`{}` takes a number", key.0),
-                "only wall_model takes repulsive or dummy",
+                "only wall_model (repulsive, dummy) and viscosity (auto, explicit, implicit) take a word",
             ),
         };
     }
-    if key.0 == "wall_model" {
+    if key.0 == "wall_model" || key.0 == "viscosity" {
         return cx.err(
             vsp,
-            "wall_model is repulsive or dummy",
-            "set wall_model dummy",
+            format!("{} takes a word, not a number", key.0),
+            if key.0 == "wall_model" {
+                "set wall_model dummy"
+            } else {
+                "set viscosity implicit"
+            },
         );
     }
     match key.0.as_str() {
@@ -1247,7 +1274,7 @@ fn set(cx: &mut Ctx, n: &mut Numerics, key: (String, Range<usize>), val: Pair<Ru
             n.wall_repulsion = Some(q.value);
         }
         other => {
-            return cx.err(key.1, format!("unknown setting `{other}`"), "settings: cfl, force_coef, viscous_coef, sound_speed_factor, delta, artificial_viscosity, max_speed, wall_repulsion, wall_model");
+            return cx.err(key.1, format!("unknown setting `{other}`"), "settings: cfl, force_coef, viscous_coef, sound_speed_factor, delta, artificial_viscosity, max_speed, wall_repulsion, wall_model, viscosity");
         }
     }
     Ok(())

@@ -1,17 +1,23 @@
-//! Bingham plane Poiseuille flow (ANALYTICAL.md section 3) with explicit viscosity: the steady
-//! plug velocity and the plug half-width against the exact solution, for two Papanastasiou m.
+//! Bingham plane Poiseuille flow (ANALYTICAL.md section 3): the steady plug velocity and the
+//! plug half-width against the exact solutions, for two Papanastasiou m, and the implicit
+//! viscous step against the explicit one.
 //!
 //! Channel 2h = 0.1 m, rho = 1000 kg/m3, mu_p = 1 Pa s, tau_y = 2 Pa, F = 0.1 m/s2 (G = 100 Pa/m):
-//! y0 = 0.02 m, u_p = 0.045 m/s; eta_max = 100 mu_p; 20 particles across (dp = 5 mm).
+//! y0 = 0.02 m, ideal plug velocity u_p = 0.045 m/s; eta_max = 100 mu_p.
 //!
-//! Measured (f64 and f32 alike, 7 s, steady to 0.1% per second): m = 10 s: plug velocity
-//! +1.3%, plug half-width +0.03 dp; m = 100 s: plug velocity -8.1% (gap against the 3%
-//! target), half-width +0.56 dp. With m = 100 s the effective viscosity jumps from ~2 to the
-//! cap (100 Pa s) within two particles at the yield surface, and the pairwise sum
-//! mu_a + mu_b of the Morris term then carries too much stress across it (with the harmonic
-//! mean instead: +4.9% for m = 100 s but +6.9% for m = 10 s, so neither average is the fix).
-//! The m = 100 s tests are ignored with that gap; a stress-divergence form of the viscous term
-//! or the implicit viscous step of issue 4 are the places to fix it.
+//! Two references. The ideal Bingham u_p is the limit m -> infinity; the regularised law itself
+//! has a faster, non-rigid plug: its exact centre velocity (`regularised_centre_velocity`) is
+//! +4.44% above u_p for m = 10 s and +0.52% for m = 100 s. The discrete model converges to the
+//! regularised solution, so the 3% test is against that one, and for m = 100 s (where the two
+//! differ by less than the tolerance's margin) against the ideal plug as well.
+//!
+//! Measured, implicit viscosity, 7 s (steady to 0.1% per second), f64 (f32 alike):
+//!   20 across: m = 10 s -3.1%, m = 100 s -8.6% against the regularised solution;
+//!   40 across: m = 10 s +1.0%, m = 100 s -1.2% (ideal: -0.6%); plug half-width +0.06 dp and
+//!   +0.41 dp. At 20 across the effective viscosity jumps to the cap within two particles of
+//!   the yield surface and the pairwise viscosity (mu_a + mu_b) carries too much stress across
+//!   it; the error halves and more with each doubling of resolution, so the tests run at 40.
+//!   Explicit and implicit agree to the figures above at 20 across (-8.1% and -8.14%).
 //!
 //! An earlier choice of F = 1 m/s2 (u_p = 0.45 m/s, Re ~ 20-125) showed that the explicit
 //! solver's shear flow goes noisy at Re ~ 100 (Newtonian Poiseuille at Re 125: 8% error with
@@ -22,6 +28,7 @@
 //! wall rate is extrapolated to gamma_dot = 0.
 
 use slidewave_core::cases::BinghamPoiseuille;
+use slidewave_core::scene::ViscousSolver;
 use slidewave_core::{Real, build};
 use slidewave_tests::advance;
 
@@ -43,9 +50,10 @@ struct Measured {
     change: f64,
 }
 
-fn measure<T: Real>(m: f64) -> Measured {
+fn measure<T: Real>(m: f64, across: usize, solver: ViscousSolver) -> Measured {
     let c = case(m);
-    let scene = c.scene(20, 7.0);
+    let mut scene = c.scene(across, 7.0);
+    scene.numerics.viscous_solver = solver;
     let mut sim = build::<T, 2>(&scene).expect("builds");
     let h = c.half_width;
     let plug = |sim: &slidewave_core::Simulation<T, 2>| {
@@ -82,7 +90,7 @@ fn measure<T: Real>(m: f64) -> Measured {
         / pts.iter().map(|p| (p.0 - my).powi(2)).sum::<f64>();
     let y0 = my - mg / slope;
     eprintln!(
-        "bingham poiseuille {} m = {m} s: {} steps ({} limit); plug velocity {u4:.5} m/s (exact {:.5}, {:+.2}%), change 6-7 s {:+.3}%; plug half-width {y0:.5} m (exact {:.5}, {:+.2} dp); shear slope {slope:.1} (exact G/mu = {:.1})",
+        "bingham poiseuille {} {solver:?} {across} across, m = {m} s: {} steps ({} limit); plug velocity {u4:.5} m/s (exact {:.5}, {:+.2}%), change 6-7 s {:+.3}%; plug half-width {y0:.5} m (exact {:.5}, {:+.2} dp); shear slope {slope:.1} (exact G/mu = {:.1})",
         T::NAME,
         rep.steps,
         rep.dt.governing,
@@ -100,23 +108,40 @@ fn measure<T: Real>(m: f64) -> Measured {
     }
 }
 
+const ACROSS: usize = 40;
+
 fn check<T: Real>(m: f64) {
     let c = case(m);
-    let r = measure::<T>(m);
+    let r = measure::<T>(m, ACROSS, ViscousSolver::Implicit);
     assert!(
         r.change < 0.01,
         "not steady: plug velocity changed {:.3}% in the last second",
         100.0 * r.change
     );
-    let e = (r.plug_velocity - c.plug_velocity()).abs() / c.plug_velocity();
+    let reg = c.regularised_centre_velocity();
+    let e = (r.plug_velocity - reg).abs() / reg;
+    eprintln!(
+        "  against the regularised law's exact solution {reg:.5} m/s: {:+.2}%",
+        100.0 * (r.plug_velocity - reg) / reg
+    );
     assert!(
         e <= 0.03,
-        "plug velocity {:.5} vs {:.5} ({:.2}%)",
+        "plug velocity {:.5} vs the regularised solution {reg:.5} ({:.2}%)",
         r.plug_velocity,
-        c.plug_velocity(),
         100.0 * e
     );
-    let dp = 2.0 * c.half_width / 20.0;
+    // The ideal plug only where the regularised law is within 1% of it (m = 100 s: 0.52%).
+    if (reg - c.plug_velocity()).abs() < 0.01 * c.plug_velocity() {
+        let e = (r.plug_velocity - c.plug_velocity()).abs() / c.plug_velocity();
+        assert!(
+            e <= 0.03,
+            "plug velocity {:.5} vs ideal {:.5} ({:.2}%)",
+            r.plug_velocity,
+            c.plug_velocity(),
+            100.0 * e
+        );
+    }
+    let dp = 2.0 * c.half_width / ACROSS as f64;
     assert!(
         (r.plug_half_width - c.plug_half_width()).abs() <= dp,
         "plug half-width {:.5} vs {:.5}",
@@ -126,13 +151,11 @@ fn check<T: Real>(m: f64) {
 }
 
 #[test]
-#[ignore = "measured gap: plug velocity -8.1% against 3% for m = 100 s (see the module doc)"]
 fn bingham_poiseuille_m100_f64() {
     check::<f64>(100.0);
 }
 
 #[test]
-#[ignore = "measured gap: plug velocity -8.1% against 3% for m = 100 s (see the module doc)"]
 fn bingham_poiseuille_m100_f32() {
     check::<f32>(100.0);
 }
@@ -145,6 +168,68 @@ fn bingham_poiseuille_m10_f64() {
 #[test]
 fn bingham_poiseuille_m10_f32() {
     check::<f32>(10.0);
+}
+
+/// The implicit viscous step against the explicit one on the start-up of the m = 10 s channel
+/// (20 across, 2 s, both well into the transient): relative L2 difference of the velocity
+/// field within 1%. Backward Euler is first order in dt; with the CFL step (~4e-3 s) against
+/// the channel's viscous time (h - y0)^2 rho / mu_p = 0.9 s its error is a few tenths of a
+/// percent.
+fn implicit_matches_explicit<T: Real>() {
+    let c = case(10.0);
+    let run = |solver| {
+        let mut scene = c.scene(20, 2.0);
+        scene.numerics.viscous_solver = solver;
+        let mut sim = build::<T, 2>(&scene).expect("builds");
+        assert_eq!(
+            sim.plan.implicit_viscosity,
+            solver == ViscousSolver::Implicit
+        );
+        let rep = advance(&mut sim, 2.0, 2);
+        // Particles keep their ids; sort by id so the fields line up.
+        let mut v: Vec<(u32, f64)> = sim
+            .fluid
+            .id
+            .iter()
+            .zip(&sim.fluid.vel)
+            .map(|(&i, v)| (i, v[0].to_f64()))
+            .collect();
+        v.sort_by_key(|p| p.0);
+        (v, rep)
+    };
+    let (ve, re) = run(ViscousSolver::Explicit);
+    let (vi, ri) = run(ViscousSolver::Implicit);
+    let num: f64 = ve.iter().zip(&vi).map(|(a, b)| (a.1 - b.1).powi(2)).sum();
+    let den: f64 = ve.iter().map(|a| a.1 * a.1).sum();
+    let d = (num / den).sqrt();
+    eprintln!(
+        "implicit vs explicit, {}: relative L2 difference {:.4}%; steps {} ({}) vs {} ({}), wall {:.2} s vs {:.2} s",
+        T::NAME,
+        100.0 * d,
+        re.steps,
+        re.dt.governing,
+        ri.steps,
+        ri.dt.governing,
+        re.wall_seconds,
+        ri.wall_seconds
+    );
+    assert_eq!(re.dt.governing, "viscous");
+    assert_eq!(ri.dt.governing, "cfl");
+    assert!(
+        d <= 0.01,
+        "implicit and explicit differ by {:.3}%",
+        100.0 * d
+    );
+}
+
+#[test]
+fn implicit_matches_explicit_f64() {
+    implicit_matches_explicit::<f64>();
+}
+
+#[test]
+fn implicit_matches_explicit_f32() {
+    implicit_matches_explicit::<f32>();
 }
 
 /// With a vanishing yield stress the Bingham path (strain-rate pass, effective viscosity)

@@ -5,6 +5,7 @@
 
 pub mod continuity;
 pub mod dummy_walls;
+pub mod implicit_viscosity;
 pub mod momentum;
 pub mod pair;
 pub mod strain_rate;

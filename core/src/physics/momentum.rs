@@ -25,7 +25,7 @@ pub struct MomentumConsts<T: Real, const D: usize> {
 /// mu_a + mu_b for mode 1 and within a material; for mode 2 across materials twice the
 /// harmonic mean, 4 mu_a mu_b / (mu_a + mu_b).
 #[inline(always)]
-fn mu_sum_impl<T: Real, const MODE: u8>(a: T, b: T, same_material: bool) -> T {
+pub(crate) fn mu_sum<T: Real, const MODE: u8>(a: T, b: T, same_material: bool) -> T {
     if MODE == 2 && !same_material {
         let s = a + b;
         if s > T::zero() {
@@ -61,7 +61,7 @@ pub fn run<
     wgrid: &CellGrid<T, D>,
     out: &mut [Vector<T, D>],
 ) {
-    let mu_sum = mu_sum_impl::<T, LAMINAR>;
+    let mu_sum = mu_sum::<T, LAMINAR>;
     out.par_iter_mut()
         .enumerate()
         .with_min_len(MIN_CHUNK)

@@ -1,0 +1,291 @@
+//! Implicit laminar viscosity: one backward-Euler step of the Morris et al. (1997) viscous term,
+//! solved by preconditioned conjugate gradients (faer).
+//!
+//! The explicit viscous limit dt <= C h^2 rho / eta makes a soil with eta_max = 1e3..1e5 Pa s
+//! take hundreds of times more steps than the CFL limit. Split off the laminar term and solve
+//!   v_a - dt sum_b k_ab (v_b - v_a) - dt sum_w k_aw (v~_w - v_a) = v*_a
+//! with the Morris coefficient (eq. 8 of Morris, Fox & Zhu 1997, as in `pair::laminar`)
+//!   k_ab = m_b mu_ab / (rho_a rho_b) (-F_ab) r^2 / (r^2 + eps^2) >= 0,
+//! mu_ab = mu_a + mu_b (twice the harmonic mean across materials). Multiplied by m_a the system
+//! is symmetric, since m_a k_ab = m_b k_ba, and positive definite (diagonally dominant with the
+//! mass on the diagonal), so CG applies; the Jacobi preconditioner is the inverse diagonal.
+//! Wall particles enter with their no-slip velocity v~_w taken from the state before the solve
+//! (the Adami extrapolation is lagged), which keeps the operator symmetric; at steady state the
+//! implicit and explicit terms have the same fixed point.
+//!
+//! Each velocity component is one solve with the same matrix. Rows are assembled and the matrix
+//! is applied row by row in parallel, and the CG reductions run sequentially (faer `Par::Seq`),
+//! so the result does not depend on the thread count.
+
+use super::momentum::mu_sum;
+use super::{FluidView, WallView};
+use crate::grid::CellGrid;
+use crate::kernel::Kernel;
+use crate::real::{Real, Vector};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::matrix_free::conjugate_gradient::{
+    CgParams, conjugate_gradient, conjugate_gradient_scratch,
+};
+use faer::matrix_free::{InitialGuessStatus, LinOp};
+use faer::sparse::{SparseRowMat, SparseRowMatRef, SymbolicSparseRowMat};
+use faer::{Col, Mat, MatMut, MatRef, Par};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Rows assembled per rayon task.
+const ROWS_PER_TASK: usize = 1024;
+
+/// Relative tolerance of each solve: the residual norm against the norm of the whole
+/// right-hand side (all components), so that a component that is nearly zero everywhere is not
+/// solved to noise.
+pub const TOLERANCE: f64 = 1e-9;
+
+/// Most CG iterations per solve.
+pub const MAX_ITERATIONS: usize = 2000;
+
+/// Statistics of the implicit solves over a run (reported in run.json).
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct SolveStats {
+    /// Linear solves (one per velocity component per step).
+    pub solves: u64,
+    /// CG iterations, summed.
+    pub iterations: u64,
+    /// Most iterations of one solve.
+    pub max_iterations: usize,
+    /// Largest final residual relative to the right-hand side.
+    pub max_residual: f64,
+    /// Solves that stopped at the iteration limit or broke down (their last iterate is kept).
+    pub failed: u64,
+}
+
+/// The assembled system: mass-weighted matrix M (I + dt K), its inverse diagonal, and the
+/// right-hand sides (one column per component).
+struct System {
+    matrix: SparseRowMat<usize, f64>,
+    inv_diag: Col<f64>,
+    rhs: Mat<f64>,
+}
+
+/// Applies a CSR matrix row by row in parallel (each row is a fixed-order sum).
+#[derive(Debug)]
+struct ParallelCsr<'a>(SparseRowMatRef<'a, usize, f64>);
+
+impl ParallelCsr<'_> {
+    fn apply_column(&self, out: &mut [f64], x: &[f64]) {
+        let m = self.0;
+        let (ptr, cols, vals) = (m.symbolic().row_ptr(), m.symbolic().col_idx(), m.val());
+        out.par_iter_mut()
+            .enumerate()
+            .with_min_len(ROWS_PER_TASK)
+            .for_each(|(i, o)| {
+                let mut s = 0.0;
+                for k in ptr[i]..ptr[i + 1] {
+                    s += vals[k] * x[cols[k]];
+                }
+                *o = s;
+            });
+    }
+}
+
+impl LinOp<f64> for ParallelCsr<'_> {
+    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
+        StackReq::EMPTY
+    }
+
+    fn nrows(&self) -> usize {
+        self.0.nrows()
+    }
+
+    fn ncols(&self) -> usize {
+        self.0.ncols()
+    }
+
+    fn apply(&self, mut out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _st: &mut MemStack) {
+        let n = self.0.nrows();
+        let mut x = vec![0.0; n];
+        let mut y = vec![0.0; n];
+        for j in 0..rhs.ncols() {
+            for (i, xi) in x.iter_mut().enumerate() {
+                *xi = rhs[(i, j)];
+            }
+            self.apply_column(&mut y, &x);
+            for (i, yi) in y.iter().enumerate() {
+                out[(i, j)] = *yi;
+            }
+        }
+    }
+
+    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, st: &mut MemStack) {
+        // Real and symmetric.
+        self.apply(out, rhs, par, st);
+    }
+}
+
+/// Assembles the system for the current positions, densities and viscosities; `vel` holds v*.
+#[allow(clippy::too_many_arguments)]
+fn assemble<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
+    kernel: &K,
+    eps2: T,
+    dt: f64,
+    fluid: FluidView<'_, T, D>,
+    fgrid: &CellGrid<T, D>,
+    walls: WallView<'_, T, D>,
+    wgrid: &CellGrid<T, D>,
+) -> System {
+    let n = fluid.pos.len();
+    struct Chunk<const D: usize> {
+        counts: Vec<usize>,
+        cols: Vec<usize>,
+        vals: Vec<f64>,
+        diag: Vec<f64>,
+        rhs: Vec<[f64; D]>,
+    }
+    let starts: Vec<usize> = (0..n).step_by(ROWS_PER_TASK).collect();
+    let chunks: Vec<Chunk<D>> = starts
+        .par_iter()
+        .map(|&start| {
+            let end = (start + ROWS_PER_TASK).min(n);
+            let mut c = Chunk {
+                counts: Vec::with_capacity(end - start),
+                cols: Vec::new(),
+                vals: Vec::new(),
+                diag: Vec::with_capacity(end - start),
+                rhs: Vec::with_capacity(end - start),
+            };
+            for a in start..end {
+                let xa = fluid.pos[a];
+                let m_a = fluid.mass[a].to_f64();
+                let inv_rho_a = 1.0 / fluid.rho[a].to_f64();
+                let mu_a = fluid.visc[a];
+                let mat_a = fluid.material[a];
+                let before = c.cols.len();
+                let mut diag = m_a;
+                let mut rhs = [0.0; D];
+                for (r, v) in rhs.iter_mut().zip(fluid.vel[a].iter()) {
+                    *r = m_a * v.to_f64();
+                }
+                fgrid.for_each_neighbour(&xa, fluid.pos, |b, _r, r2| {
+                    if b == a {
+                        return;
+                    }
+                    let f = kernel.f(r2.sqrt());
+                    let mu = mu_sum::<T, MODE>(mu_a, fluid.visc[b], fluid.material[b] == mat_a);
+                    let k = dt
+                        * m_a
+                        * (fluid.vol[b] * mu * (-f) * r2 / (r2 + eps2)).to_f64()
+                        * inv_rho_a;
+                    c.cols.push(b);
+                    c.vals.push(-k);
+                    diag += k;
+                });
+                wgrid.for_each_neighbour(&xa, walls.pos, |w, _r, r2| {
+                    let f = kernel.f(r2.sqrt());
+                    let k = dt
+                        * m_a
+                        * (walls.vol[w] * (mu_a + mu_a) * (-f) * r2 / (r2 + eps2)).to_f64()
+                        * inv_rho_a;
+                    diag += k;
+                    for (r, v) in rhs.iter_mut().zip(walls.vel_visc[w].iter()) {
+                        *r += k * v.to_f64();
+                    }
+                });
+                c.cols.push(a);
+                c.vals.push(diag);
+                c.counts.push(c.cols.len() - before);
+                c.diag.push(diag);
+                c.rhs.push(rhs);
+            }
+            c
+        })
+        .collect();
+
+    let nnz: usize = chunks.iter().map(|c| c.cols.len()).sum();
+    let mut row_ptr = Vec::with_capacity(n + 1);
+    let mut cols = Vec::with_capacity(nnz);
+    let mut vals = Vec::with_capacity(nnz);
+    let mut inv_diag = Col::<f64>::zeros(n);
+    let mut rhs = Mat::<f64>::zeros(n, D);
+    row_ptr.push(0);
+    let mut row = 0;
+    for c in chunks {
+        for ((&count, &d), r) in c.counts.iter().zip(&c.diag).zip(&c.rhs) {
+            row_ptr.push(row_ptr[row] + count);
+            inv_diag[row] = 1.0 / d;
+            for (j, v) in r.iter().enumerate() {
+                rhs[(row, j)] = *v;
+            }
+            row += 1;
+        }
+        cols.extend_from_slice(&c.cols);
+        vals.extend_from_slice(&c.vals);
+    }
+    let symbolic = SymbolicSparseRowMat::new_unsorted_checked(n, n, row_ptr, None, cols);
+    System {
+        matrix: SparseRowMat::new(symbolic, vals),
+        inv_diag,
+        rhs,
+    }
+}
+
+/// Replaces the velocities `vel` (v*, the state after the explicit forces) by the solution of
+/// the backward-Euler viscous step of length `dt`; `MODE` is the laminar mode of the momentum
+/// pass (1: mu_a + mu_b; 2: harmonic mean across materials). The fluid view's velocities must
+/// be `vel`'s values.
+#[allow(clippy::too_many_arguments)]
+pub fn solve<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
+    kernel: &K,
+    eps2: T,
+    dt: f64,
+    fluid: FluidView<'_, T, D>,
+    fgrid: &CellGrid<T, D>,
+    walls: WallView<'_, T, D>,
+    wgrid: &CellGrid<T, D>,
+    stats: &mut SolveStats,
+) -> Vec<Vector<T, D>> {
+    let n = fluid.pos.len();
+    let sys = assemble::<T, K, D, MODE>(kernel, eps2, dt, fluid, fgrid, walls, wgrid);
+    let op = ParallelCsr(sys.matrix.as_ref());
+    let precond = sys.inv_diag.as_diagonal();
+    let b_norm = sys.rhs.norm_l2();
+    let params = CgParams {
+        initial_guess: InitialGuessStatus::MaybeNonZero,
+        abs_tolerance: TOLERANCE * b_norm,
+        rel_tolerance: 0.0,
+        max_iters: MAX_ITERATIONS,
+        ..Default::default()
+    };
+    let mut mem = MemBuffer::new(conjugate_gradient_scratch(precond, &op, 1, Par::Seq));
+    let mut out: Vec<Vector<T, D>> = fluid.vel.to_vec();
+    let mut x = Mat::<f64>::zeros(n, 1);
+    for j in 0..D {
+        for (i, v) in fluid.vel.iter().enumerate() {
+            x[(i, 0)] = v[j].to_f64();
+        }
+        let b = sys.rhs.as_ref().subcols(j, 1);
+        let stack = MemStack::new(&mut mem);
+        let result =
+            conjugate_gradient(x.as_mut(), precond, &op, b, params, |_| {}, Par::Seq, stack);
+        stats.solves += 1;
+        match result {
+            Ok(info) => {
+                stats.iterations += info.iter_count as u64;
+                stats.max_iterations = stats.max_iterations.max(info.iter_count);
+                let rel = if b_norm > 0.0 {
+                    info.abs_residual / b_norm
+                } else {
+                    0.0
+                };
+                stats.max_residual = stats.max_residual.max(rel);
+            }
+            Err(_) => {
+                stats.failed += 1;
+                stats.iterations += MAX_ITERATIONS as u64;
+                stats.max_iterations = MAX_ITERATIONS;
+            }
+        }
+        for (i, v) in out.iter_mut().enumerate() {
+            v[j] = T::of(x[(i, 0)]);
+        }
+    }
+    out
+}
