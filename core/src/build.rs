@@ -159,6 +159,11 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
             .map(|f| T::of(f.density / (c0 * c0)))
             .collect(),
         gravity: vector_from::<T, D>(&scene.gravity),
+        pressure_gradient: if scene.pressure_gradient.is_empty() {
+            Vector::zeros()
+        } else {
+            vector_from::<T, D>(&scene.pressure_gradient)
+        },
         hydro_gravity: Vector::<T, D>::from_fn(|d, _| {
             if d == D - 1 {
                 T::of(scene.gravity[D - 1])

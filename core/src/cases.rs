@@ -61,6 +61,7 @@ pub fn dam_break_2d(
         gravity: vec![0.0, -9.81],
         domain: Aabb::new(&[0.0, 0.0], &[tank_w, tank_h]),
         periodic: vec![false, false],
+        pressure_gradient: Vec::new(),
         fluids: vec![water(1.0e-3)],
         regions: vec![FluidRegion {
             material: 0,
@@ -90,6 +91,7 @@ pub fn dam_break_3d(spacing: f64, duration: f64) -> Scene {
         gravity: vec![0.0, 0.0, -9.81],
         domain: Aabb::new(&[0.0, 0.0, 0.0], &size),
         periodic: vec![false; 3],
+        pressure_gradient: Vec::new(),
         fluids: vec![water(1.0e-3)],
         regions: vec![FluidRegion {
             material: 0,
@@ -121,6 +123,7 @@ pub fn hydrostatic_tank(
         gravity: g,
         domain: Aabb::new(&vec![0.0; dimension], &size),
         periodic: vec![false; dimension],
+        pressure_gradient: Vec::new(),
         fluids: vec![water(1.0e-3)],
         regions: vec![FluidRegion {
             material: 0,
@@ -186,6 +189,7 @@ impl Poiseuille {
             gravity: vec![self.force, 0.0],
             domain: Aabb::new(&[0.0, 0.0], &[lx, self.width]),
             periodic: vec![true, false],
+            pressure_gradient: Vec::new(),
             fluids: vec![FluidMaterial {
                 name: "fluid".into(),
                 density: self.rho,
@@ -312,6 +316,98 @@ impl BinghamPoiseuille {
         });
         s.numerics.max_speed = Some(self.plug_velocity());
         s
+    }
+}
+
+/// A Bingham soil layer of uniform thickness under water on an infinite incline (arrest test),
+/// in a frame tilted with the slope: periodic along it (x), bed at z = 0, gravity
+/// (g sin theta, -g cos theta), and the hydrostatic pressure gradient rho_w g sin theta along
+/// the slope that a periodic box cannot carry applied as a background gradient, so the water is
+/// at rest and the soil is driven by (rho_s - rho_w) g sin theta. The basal shear stress of a
+/// layer of thickness H is (rho_s - rho_w) g sin theta H; the layer yields where it exceeds
+/// tau_y, above the critical thickness tau_y / ((rho_s - rho_w) g sin theta).
+#[derive(Clone, Copy, Debug)]
+pub struct BinghamIncline {
+    /// Slope angle (degrees).
+    pub slope_deg: f64,
+    /// Soil density (kg/m3).
+    pub rho_soil: f64,
+    /// Water density (kg/m3).
+    pub rho_water: f64,
+    /// Plastic viscosity (Pa s).
+    pub eta: f64,
+    /// Yield stress (Pa).
+    pub tau_y: f64,
+    /// Papanastasiou m (s).
+    pub m: f64,
+    /// Viscosity cap (Pa s).
+    pub eta_max: f64,
+    /// Water depth above the soil (m).
+    pub water_depth: f64,
+    /// Particle spacing (m).
+    pub dp: f64,
+    /// Length of the periodic box along the slope, in spacings.
+    pub cells_x: usize,
+}
+
+impl BinghamIncline {
+    /// Critical thickness tau_y / ((rho_s - rho_w) g sin theta) (m), g = 9.81 m/s2.
+    pub fn critical_thickness(&self) -> f64 {
+        self.tau_y / ((self.rho_soil - self.rho_water) * 9.81 * self.slope_deg.to_radians().sin())
+    }
+
+    /// The scene with a soil layer `thickness` thick (rounded to whole spacings).
+    pub fn scene(&self, thickness: f64, duration: f64) -> Scene {
+        let dp = self.dp;
+        let lx = self.cells_x as f64 * dp;
+        let soil = (thickness / dp).round() * dp;
+        let top = soil + self.water_depth;
+        let th = self.slope_deg.to_radians();
+        let g = 9.81;
+        Scene {
+            name: "bingham-incline-2d".into(),
+            dimension: 2,
+            spacing: dp,
+            duration,
+            gravity: vec![g * th.sin(), -g * th.cos()],
+            domain: Aabb::new(&[0.0, 0.0], &[lx, top + 4.0 * dp]),
+            periodic: vec![true, false],
+            pressure_gradient: vec![self.rho_water * g * th.sin(), 0.0],
+            fluids: vec![
+                FluidMaterial {
+                    name: "water".into(),
+                    density: self.rho_water,
+                    viscosity: 1e-3,
+                    bingham: None,
+                },
+                FluidMaterial {
+                    name: "soil".into(),
+                    density: self.rho_soil,
+                    viscosity: self.eta,
+                    bingham: Some(crate::scene::Bingham {
+                        yield_stress: self.tau_y,
+                        regularisation: self.m,
+                        max_viscosity: self.eta_max,
+                    }),
+                },
+            ],
+            regions: vec![
+                FluidRegion {
+                    material: 1,
+                    shape: RegionShape::Box(Aabb::new(&[0.0, 0.0], &[lx, soil])),
+                },
+                FluidRegion {
+                    material: 0,
+                    shape: RegionShape::BelowLevel(top),
+                },
+            ],
+            walls: vec![Wall::Box(Aabb::new(&[-lx, -4.0 * dp], &[2.0 * lx, 0.0]))],
+            numerics: Numerics {
+                viscous_solver: crate::scene::ViscousSolver::Implicit,
+                ..Numerics::default()
+            },
+            output: OutputSettings::default(),
+        }
     }
 }
 

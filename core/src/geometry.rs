@@ -290,6 +290,7 @@ mod tests {
             gravity: vec![0.0, -9.81],
             domain: Aabb::new(&[-t, -t], &[2.0 + t, 2.0]),
             periodic: vec![false, false],
+            pressure_gradient: Vec::new(),
             fluids: vec![FluidMaterial {
                 name: "water".into(),
                 density: 1000.0,

@@ -420,6 +420,13 @@ pub struct Scene {
     pub domain: Aabb,
     /// Periodic axes; a periodic axis repeats with the domain's length along it.
     pub periodic: Vec<bool>,
+    /// A uniform background pressure gradient (Pa/m) acting on every particle as the force
+    /// density -grad p, i.e. the acceleration -grad p / rho_a (empty: none). With a periodic
+    /// axis it stands for the pressure gradient that the periodic box cannot carry, e.g. the
+    /// hydrostatic gradient rho_w g sin(theta) along an incline in a frame tilted with it,
+    /// so water is at rest and a denser soil feels (rho_s - rho_w) g sin(theta).
+    #[serde(default)]
+    pub pressure_gradient: Vec<f64>,
     /// Fluid materials.
     pub fluids: Vec<FluidMaterial>,
     /// Initial fluid regions.
@@ -594,6 +601,9 @@ impl Scene {
         positive("spacing", self.spacing)?;
         positive("duration", self.duration)?;
         finite_vec("gravity", &self.gravity, dim)?;
+        if !self.pressure_gradient.is_empty() {
+            finite_vec("pressure_gradient", &self.pressure_gradient, dim)?;
+        }
         check_box("domain", &self.domain, dim)?;
         if self.periodic.len() != dim {
             return Err(SceneError::Components {

@@ -44,6 +44,8 @@ pub struct Params<T: Real, const D: usize> {
     pub hydro: Vec<T>,
     /// Body acceleration (m/s2).
     pub gravity: Vector<T, D>,
+    /// Background pressure gradient (Pa/m), acting as -grad p / rho_a.
+    pub pressure_gradient: Vector<T, D>,
     /// Vertical part of the body acceleration, the only part a still fluid can balance by a
     /// pressure gradient (so the only part removed from the density diffusion).
     pub hydro_gravity: Vector<T, D>,
@@ -403,6 +405,7 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
         let k = &self.0;
         let consts = MomentumConsts {
             gravity: s.params.gravity,
+            pressure_gradient: s.params.pressure_gradient,
             eps2: T::of(0.01 * s.params.h * s.params.h),
             alpha_c0_h: s.params.alpha_c0_h,
             repulsion: s.params.repulsion,

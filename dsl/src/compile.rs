@@ -919,6 +919,7 @@ pub fn compile(src: &str, file: Pair<Rule>, opts: &CompileOptions) -> Result<Sce
         gravity: gvec,
         domain: domain.clone(),
         periodic: vec![false; dim],
+        pressure_gradient: Vec::new(),
         fluids,
         regions,
         walls,

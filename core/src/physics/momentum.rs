@@ -12,6 +12,8 @@ use rayon::prelude::*;
 pub struct MomentumConsts<T: Real, const D: usize> {
     /// Body acceleration (m/s2).
     pub gravity: Vector<T, D>,
+    /// Background pressure gradient (Pa/m): acceleration -grad p / rho_a.
+    pub pressure_gradient: Vector<T, D>,
     /// 0.01 h^2, the regulariser of the viscous terms.
     pub eps2: T,
     /// alpha c0 h of the artificial viscosity.
@@ -73,7 +75,7 @@ pub fn run<
             let p_a = fluid.pres[a];
             let mu_a = fluid.visc[a];
             let mat_a = fluid.material[a];
-            let mut acc = c.gravity;
+            let mut acc = c.gravity - c.pressure_gradient * inv_rho_a;
             fgrid.for_each_neighbour(&xa, fluid.pos, |b, r, r2| {
                 if b == a {
                     return;
