@@ -5,6 +5,7 @@ mod bench;
 mod examples;
 mod scenario_cmd;
 mod solve;
+mod study;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -24,7 +25,7 @@ pub enum Precision {
     name = "slidewave",
     version,
     about = "Weakly-compressible SPH for submarine landslides and the waves they raise",
-    after_help = "Examples:\n  slidewave check scenarios/dam-break-2d.sw\n  slidewave run scenarios/dam-break-2d.sw --out out/dam-break\n  slidewave run scenarios/site-transect-2d.sw --precision f32 --spacing 0.02\n  slidewave example hydrostatic-2d --until 1.0\n  slidewave bench --spacings 0.02,0.01 --threads 1,2\n\nExit codes: 0 ok, 1 the run failed, 2 bad input."
+    after_help = "Examples:\n  slidewave check scenarios/dam-break-2d.sw\n  slidewave run scenarios/dam-break-2d.sw --out out/dam-break\n  slidewave run scenarios/site-transect-2d.sw --precision f32 --spacing 0.02\n  slidewave example hydrostatic-2d --until 1.0\n  slidewave bench --spacings 0.02,0.01 --threads 1,2\n  slidewave study viscosity scenarios/rzadkiewicz-1997-sand.sw --spacing 0.04 --max-viscosity 1e5\n\nExit codes: 0 ok, 1 the run failed, 2 bad input."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -117,6 +118,54 @@ enum Command {
         #[arg(long)]
         csv: Option<PathBuf>,
     },
+    /// Studies: `viscosity` runs a 2D scenario with explicit and with implicit viscosity at
+    /// the same eta_max and prints run time, steps, slide front and largest wave at --at times.
+    Study {
+        /// What to study.
+        #[arg(value_enum)]
+        what: StudyKind,
+        /// Scenario file (.sw).
+        file: PathBuf,
+        /// Times (s) at which to measure, increasing; the last is the end.
+        #[arg(long, value_delimiter = ',', default_value = "0.4,0.8")]
+        at: Vec<f64>,
+        /// Set every Bingham material's max_viscosity (Pa s) for both runs.
+        #[arg(long)]
+        max_viscosity: Option<f64>,
+        /// Override the particle spacing (m).
+        #[arg(long)]
+        spacing: Option<f64>,
+        /// Precision.
+        #[arg(long, value_enum, default_value = "f64")]
+        precision: Precision,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Which solvers to run (the ratios need both).
+        #[arg(
+            long,
+            value_enum,
+            value_delimiter = ',',
+            default_value = "implicit,explicit"
+        )]
+        solvers: Vec<SolverKind>,
+    },
+}
+
+/// Time integration of the viscous term, for `study viscosity`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SolverKind {
+    /// Backward Euler with a CG solve.
+    Implicit,
+    /// In the momentum sum, under the viscous dt limit.
+    Explicit,
+}
+
+/// The studies `slidewave study` runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum StudyKind {
+    /// Explicit against implicit viscosity.
+    Viscosity,
 }
 
 fn default_threads() -> usize {
@@ -174,5 +223,43 @@ fn main() -> ExitCode {
             until,
             csv,
         } => bench::run(&spacings, &precisions, &threads, until, csv.as_deref()),
+        Command::Study {
+            what: StudyKind::Viscosity,
+            file,
+            at,
+            max_viscosity,
+            spacing,
+            precision,
+            threads,
+            solvers,
+        } => {
+            let inputs = scenario_cmd::Inputs {
+                file,
+                spacing,
+                max_particles: slidewave_core::scene::Numerics::default().max_particles,
+            };
+            let mut scene = match scenario_cmd::load(&inputs) {
+                Ok((s, _)) => s.scene,
+                Err(code) => return code,
+            };
+            if let Some(eta) = max_viscosity {
+                if !(eta.is_finite() && eta > 0.0) {
+                    eprintln!("error: --max-viscosity must be a positive number of Pa s");
+                    return ExitCode::from(2);
+                }
+                for f in scene.fluids.iter_mut() {
+                    if let Some(b) = f.bingham.as_mut() {
+                        b.max_viscosity = eta.max(f.viscosity);
+                    }
+                }
+            }
+            study::viscosity(
+                &scene,
+                precision,
+                &at,
+                threads.unwrap_or_else(default_threads),
+                &solvers,
+            )
+        }
     }
 }

@@ -141,6 +141,7 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
         kernel: n.kernel,
         eos,
         rho0: scene.fluids.iter().map(|f| T::of(f.density)).collect(),
+        material_names: scene.fluids.iter().map(|f| f.name.clone()).collect(),
         bingham: scene
             .fluids
             .iter()

@@ -6,6 +6,9 @@
 //! dp/2 and bisecting the crossing to 1e-3 dp. Where no fluid lies below the gauge the value is
 //! NaN (written as an empty CSV field).
 //!
+//! The surface of one material (the soil under water) is found the same way with phi summed
+//! over that material's particles only: the highest height where its fraction crosses 1/2.
+//!
 //! Pressure: the Shepard interpolation sum p_b V_b W / sum V_b W at the point, NaN when the
 //! point is dry (sum V_b W below 0.1).
 
@@ -29,15 +32,20 @@ fn with_kernel<T: Real, const D: usize, R>(
     }
 }
 
-/// Fluid fraction phi and Shepard-weighted pressure sum at a point.
+/// Fluid fraction phi and Shepard-weighted pressure sum at a point, over the particles of
+/// `material` only when it is given.
 fn sums<T: Real, const D: usize>(
     sim: &Simulation<T, D>,
     w: &dyn Fn(T) -> T,
     x: &Vector<T, D>,
+    material: Option<usize>,
 ) -> (f64, f64) {
     let (mut phi, mut pw) = (T::zero(), T::zero());
     let f = &sim.fluid;
     sim.fluid_grid.for_each_neighbour(x, &f.pos, |b, _r, r2| {
+        if material.is_some_and(|m| f.material[b] as usize != m) {
+            return;
+        }
         let vw = f.vol[b] * w(r2.sqrt());
         phi += vw;
         pw += f.pres[b] * vw;
@@ -47,6 +55,15 @@ fn sums<T: Real, const D: usize>(
 
 /// Free-surface height (m) above horizontal position `at` (x in 2D, (x, y) in 3D).
 pub fn surface_elevation<T: Real, const D: usize>(sim: &Simulation<T, D>, at: &[f64]) -> f64 {
+    material_surface(sim, at, None)
+}
+
+/// Height (m) of the upper surface of `material` (all fluid when None) above `at`.
+pub fn material_surface<T: Real, const D: usize>(
+    sim: &Simulation<T, D>,
+    at: &[f64],
+    material: Option<usize>,
+) -> f64 {
     with_kernel(sim, |w| {
         let dp = sim.params.dp;
         let top = sim.params.domain_max[D - 1].to_f64();
@@ -59,7 +76,7 @@ pub fn surface_elevation<T: Real, const D: usize>(sim: &Simulation<T, D>, at: &[
             x[D - 1] = T::of(z);
             x
         };
-        let phi = |z: f64| sums(sim, w, &point(z)).0;
+        let phi = |z: f64| sums(sim, w, &point(z), material).0;
         let step = 0.5 * dp;
         let mut hi = top;
         let mut z = top;
@@ -88,7 +105,7 @@ pub fn surface_elevation<T: Real, const D: usize>(sim: &Simulation<T, D>, at: &[
 pub fn pressure_at<T: Real, const D: usize>(sim: &Simulation<T, D>, at: &[f64]) -> f64 {
     with_kernel(sim, |w| {
         let x = Vector::<T, D>::from_fn(|d, _| T::of(at.get(d).copied().unwrap_or(0.0)));
-        let (phi, pw) = sums(sim, w, &x);
+        let (phi, pw) = sums(sim, w, &x, None);
         if phi < 0.1 { f64::NAN } else { pw / phi }
     })
 }

@@ -1,7 +1,7 @@
 //! Runs a simulation to its end time on a thread pool of its own, writing VTK snapshots, the
 //! `.pvd` collection and `run.json`, and reporting progress through a callback.
 
-use crate::gauges::{pressure_at, surface_elevation};
+use crate::gauges::{material_surface, pressure_at, surface_elevation};
 use crate::health::HealthError;
 use crate::io::atomic::write_string_atomic;
 use crate::io::pvd::PvdCollection;
@@ -341,14 +341,16 @@ struct ProfileWriter {
     /// (profile index, time) not yet written, earliest first.
     pending: Vec<(usize, f64)>,
     profiles: Vec<Profile>,
+    /// Material names, for the `surface of` column.
+    names: Vec<String>,
 }
 
 impl ProfileWriter {
-    fn create(path: &Path, profiles: &[Profile]) -> std::io::Result<Self> {
+    fn create(path: &Path, profiles: &[Profile], names: &[String]) -> std::io::Result<Self> {
         let mut file = std::io::BufWriter::new(std::fs::File::create(path)?);
         writeln!(
             file,
-            "profile,requested time [s],time [s],x [m],y [m],surface [m]"
+            "profile,requested time [s],time [s],x [m],y [m],surface [m],surface of"
         )?;
         let mut pending: Vec<(usize, f64)> = profiles
             .iter()
@@ -360,6 +362,7 @@ impl ProfileWriter {
             file,
             pending,
             profiles: profiles.to_vec(),
+            names: names.to_vec(),
         })
     }
 
@@ -373,17 +376,20 @@ impl ProfileWriter {
             for k in 0..p.points {
                 let x = p.from + (p.to - p.from) * k as f64 / (p.points - 1) as f64;
                 let at = if D == 3 { vec![x, p.y] } else { vec![x] };
-                let z = surface_elevation(sim, &at);
+                let z = material_surface(sim, &at, p.material);
                 writeln!(
                     self.file,
-                    "{i},{t},{:.9e},{x:.6e},{},{}",
+                    "{i},{t},{:.9e},{x:.6e},{},{},{}",
                     sim.time,
                     if D == 3 {
                         format!("{:.6e}", p.y)
                     } else {
                         String::new()
                     },
-                    csv_value(z)
+                    csv_value(z),
+                    p.material
+                        .and_then(|m| self.names.get(m))
+                        .map_or("fluid", |n| n.as_str())
                 )?;
             }
             self.file.flush()?;
@@ -420,6 +426,7 @@ fn run_in_pool<T: Real, const D: usize>(
         Some(dir) if !opts.profiles.is_empty() => Some(ProfileWriter::create(
             &dir.join("profiles.csv"),
             &opts.profiles,
+            &sim.params.material_names,
         )?),
         _ => None,
     };

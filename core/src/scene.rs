@@ -401,6 +401,10 @@ pub struct Profile {
     pub y: f64,
     /// Times (s) at which the profile is taken (the first step at or after each).
     pub times: Vec<f64>,
+    /// Whose surface: None for the free surface of all fluid, Some(material index) for the
+    /// upper surface of that material alone (the soil surface under water).
+    #[serde(default)]
+    pub material: Option<usize>,
 }
 
 /// A complete scene in SI units.
@@ -482,6 +486,16 @@ pub enum SceneError {
     NoSuchMaterial {
         /// Region index.
         region: usize,
+        /// Material index.
+        material: usize,
+        /// Number of fluids.
+        count: usize,
+    },
+    /// A profile names a material that does not exist.
+    #[error("profile {profile} follows material {material}, but only {count} fluids are defined")]
+    NoSuchProfileMaterial {
+        /// Profile index.
+        profile: usize,
         /// Material index.
         material: usize,
         /// Number of fluids.
@@ -793,7 +807,16 @@ impl Scene {
                 Gauge::Pressure(p) => finite_vec("pressure gauge position", p, dim)?,
             }
         }
-        for p in &o.profiles {
+        for (i, p) in o.profiles.iter().enumerate() {
+            if let Some(m) = p.material
+                && m >= self.fluids.len()
+            {
+                return Err(SceneError::NoSuchProfileMaterial {
+                    profile: i,
+                    material: m,
+                    count: self.fluids.len(),
+                });
+            }
             finite_vec("profile range", &[p.from, p.to, p.y], 3)?;
             if p.points < 2 || p.points > 100_000 || p.from >= p.to {
                 return Err(SceneError::NotPositive {

@@ -38,6 +38,8 @@ pub struct Params<T: Real, const D: usize> {
     pub eos: Tait<T>,
     /// Reference density per material (kg/m3).
     pub rho0: Vec<T>,
+    /// Material names, in the scene's order.
+    pub material_names: Vec<String>,
     /// Bingham constants per material (None: Newtonian).
     pub bingham: Vec<Option<BinghamParams<T>>>,
     /// rho0 / c0^2 per material.
@@ -312,6 +314,20 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             .map(|p| p[0].to_f64())
             .fold(f64::NEG_INFINITY, f64::max)
             + 0.5 * self.params.dp
+    }
+
+    /// Front of the Bingham (soil) materials along x (m): the largest x of their particles plus
+    /// half a spacing; None when the scene has no Bingham material.
+    pub fn slide_front(&self) -> Option<f64> {
+        let soil: Vec<bool> = self.params.bingham.iter().map(Option::is_some).collect();
+        self.fluid
+            .pos
+            .iter()
+            .zip(&self.fluid.material)
+            .filter(|(_, m)| soil[**m as usize])
+            .map(|(p, _)| p[0].to_f64())
+            .reduce(f64::max)
+            .map(|x| x + 0.5 * self.params.dp)
     }
 
     /// Largest particle speed (m/s).

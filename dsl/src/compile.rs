@@ -841,7 +841,28 @@ pub fn compile(src: &str, file: Pair<Rule>, opts: &CompileOptions) -> Result<Sce
         let mut y = 0.0;
         let mut points = None;
         let mut times = Vec::new();
-        for (k, p) in st.kids().enumerate() {
+        let mut material = None;
+        let mut kids = Vec::new();
+        for p in st.kids() {
+            if p.as_rule() == Rule::water_material {
+                let Some(id) = p.kids().next() else { continue };
+                let name = id.as_str();
+                match find(&fluids, name) {
+                    Some(m) => material = Some(m),
+                    None => {
+                        let known: Vec<&str> = fluids.iter().map(|f| f.name.as_str()).collect();
+                        return cx.err(
+                            span(&id),
+                            format!("undefined material `{name}`"),
+                            format!("materials: {}", known.join(", ")),
+                        );
+                    }
+                }
+            } else {
+                kids.push(p);
+            }
+        }
+        for (k, p) in kids.into_iter().enumerate() {
             match (k, p.as_rule()) {
                 (_, Rule::y_eq) => {
                     let e = p
@@ -907,6 +928,7 @@ pub fn compile(src: &str, file: Pair<Rule>, opts: &CompileOptions) -> Result<Sce
             points,
             y,
             times,
+            material,
         });
     }
 

@@ -229,6 +229,51 @@ fn bingham_materials() {
 }
 
 #[test]
+fn soil_surface_profiles_and_viscosity_solver() {
+    use slidewave_core::scene::ViscousSolver;
+    let src = format!(
+        "{BASE}material sand {{ bingham density 1950 kg/m3 viscosity 0.15 Pa.s yield_stress 750 Pa }}\nregion sand box (0.5, 0) (1.5, 0.5)\nwater level 1 m\nprofile surface from x = 0.1 m to 3 m points 10 at t = 0.5 s\nprofile surface of sand from x = 0.1 m to 3 m points 20 at t = 0.5 s\nset viscosity implicit\n"
+    );
+    let s = ok(&src);
+    let p = &s.scene.output.profiles;
+    assert_eq!((p[0].material, p[1].material), (None, Some(0)));
+    assert_eq!(p[1].points, 20);
+    assert_eq!(s.scene.numerics.viscous_solver, ViscousSolver::Implicit);
+    let explicit = ok(&src.replace("set viscosity implicit", "set viscosity explicit"));
+    assert_eq!(
+        explicit.scene.numerics.viscous_solver,
+        ViscousSolver::Explicit
+    );
+    assert_eq!(
+        ok(&format!("{BASE}water level 1 m\n"))
+            .scene
+            .numerics
+            .viscous_solver,
+        ViscousSolver::Auto,
+        "documented default"
+    );
+    // Line 10 is the soil profile, line 11 the setting.
+    error_at(
+        &src.replace("surface of sand", "surface of clay"),
+        10,
+        20,
+        "undefined material `clay`",
+    );
+    error_at(
+        &src.replace("set viscosity implicit", "set viscosity 3"),
+        11,
+        15,
+        "takes a word",
+    );
+    error_at(
+        &src.replace("set viscosity implicit", "set cfl implicit"),
+        11,
+        9,
+        "takes a number",
+    );
+}
+
+#[test]
 fn reports_render_with_file_line_caret_and_hint() {
     let src = "dimension 2\nspacing 3 s\n";
     let e = fails(src);

@@ -123,11 +123,79 @@ fn gauges_and_profiles_reach_their_csv_files_with_units() {
         "dry at x = 2 m at t = 0 is an empty field"
     );
     let profiles = std::fs::read_to_string(dir.join("profiles.csv")).expect("profiles.csv");
-    assert!(profiles.starts_with("profile,requested time [s],time [s],x [m],y [m],surface [m]"));
+    assert!(
+        profiles
+            .starts_with("profile,requested time [s],time [s],x [m],y [m],surface [m],surface of")
+    );
     assert_eq!(
         profiles.lines().count(),
         1 + 81,
         "one profile time (0.2 s) within the run, 81 points"
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The Rzadkiewicz sand slide, coarse and short (the full run is in the issue 4 note): it
+/// builds with implicit viscosity, runs, writes the soil-surface and free-surface profiles,
+/// and its snapshots carry both phases.
+#[test]
+fn rzadkiewicz_scenario_runs_with_a_soil_surface_profile() {
+    let mut scene = load("rzadkiewicz-1997-sand.sw", Some(0.04));
+    scene.duration = 0.1;
+    for p in scene.output.profiles.iter_mut() {
+        p.times = vec![0.0, 0.1];
+    }
+    let sand = scene
+        .fluids
+        .iter()
+        .position(|f| f.name == "sand")
+        .expect("sand");
+    assert_eq!(
+        scene
+            .output
+            .profiles
+            .iter()
+            .map(|p| p.material)
+            .collect::<Vec<_>>(),
+        vec![None, Some(sand)]
+    );
+    let dir = std::env::temp_dir().join(format!("slidewave-rzad-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut sim = build::<f64, 2>(&scene).expect("builds");
+    assert!(sim.plan.implicit_viscosity && sim.plan.bingham && sim.plan.phases == 2);
+    let opts = RunOptions::for_scene(&scene, Some(dir.clone()), 2);
+    let rep = run(&mut sim, &opts, &mut |_| {}).expect("runs");
+    assert_eq!(rep.viscosity.solver, "implicit");
+    assert_eq!(rep.dt.governing, "cfl");
+    let profiles = std::fs::read_to_string(dir.join("profiles.csv")).expect("profiles.csv");
+    // The sand's top edge starts at z = 1.6 m from x = 0 to 0.65 m; beyond it no sand.
+    let mut checked = 0;
+    for line in profiles.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        if f[6] != "sand" || f[1] != "0" {
+            continue;
+        }
+        let x: f64 = f[3].parse().expect("x");
+        if x > 0.1 && x < 0.55 {
+            let z: f64 = f[5].parse().expect("sand surface");
+            assert!((z - 1.6).abs() < 0.5 * 0.04, "sand surface at x = {x}: {z}");
+            checked += 1;
+        } else if x > 0.65 + 3.0 * 0.04 {
+            assert!(f[5].is_empty(), "no sand at x = {x}: {}", f[5]);
+        }
+    }
+    assert!(checked > 10, "{checked} sand surface points checked");
+    assert!(profiles.lines().any(|l| l.ends_with(",fluid")));
+    // Both phases in the last snapshot: the material field holds 0 and 1.
+    let snap = std::fs::read_dir(&dir)
+        .expect("out")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.extension().is_some_and(|e| e == "vtu") && !p.to_string_lossy().contains("walls")
+        })
+        .max()
+        .expect("a snapshot");
+    let mats: std::collections::BTreeSet<u16> = sim.fluid.material.iter().copied().collect();
+    assert_eq!(mats.len(), 2, "{}", snap.display());
     let _ = std::fs::remove_dir_all(&dir);
 }
