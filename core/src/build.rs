@@ -5,7 +5,7 @@ use crate::eos::{Tait, hydrostatic_density};
 use crate::geometry::{place_fluid, place_walls};
 use crate::grid::CellGrid;
 use crate::particles::{FluidParticles, WallParticles};
-use crate::physics::implicit_viscosity::SolveStats;
+use crate::physics::implicit_viscosity::{self, SolveStats};
 use crate::physics::strain_rate::BinghamParams;
 use crate::plan::ModelPlan;
 use crate::real::{Real, Vector, vector_from};
@@ -33,6 +33,16 @@ pub enum BuildError {
         "no fluid particle could be placed: every region is outside the domain or inside a wall"
     )]
     NoFluidParticles,
+    /// The implicit viscous system would exceed its 32-bit indices.
+    #[error(
+        "the implicit viscous step would need about {entries} matrix entries, more than its {limit} limit; use `set viscosity explicit` or a coarser spacing"
+    )]
+    ImplicitTooLarge {
+        /// Estimated entries.
+        entries: u64,
+        /// Limit.
+        limit: u64,
+    },
     /// More materials than the particle store can index.
     #[error("{0} fluid materials; at most 65535 are supported")]
     TooManyMaterials(usize),
@@ -196,6 +206,16 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
     if plan.laminar_viscosity && n.viscous_solver == ViscousSolver::Auto && nu_max > 0.0 {
         // Implicit pays for itself once the explicit viscous limit is below the acoustic one.
         plan.implicit_viscosity = n.viscous_coef * h * h / nu_max < n.cfl * h / c0;
+    }
+    if plan.implicit_viscosity {
+        let entries =
+            implicit_viscosity::entries_estimate(fluid.len() as u64, 2.0 * n.h_over_dp, D);
+        if entries > implicit_viscosity::MAX_ENTRIES {
+            return Err(BuildError::ImplicitTooLarge {
+                entries,
+                limit: implicit_viscosity::MAX_ENTRIES,
+            });
+        }
     }
     let mut sim = Simulation {
         name: scene.name.clone(),

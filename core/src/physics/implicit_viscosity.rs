@@ -27,6 +27,7 @@ use faer::matrix_free::conjugate_gradient::{
     CgParams, conjugate_gradient, conjugate_gradient_scratch,
 };
 use faer::matrix_free::{InitialGuessStatus, LinOp};
+use faer::reborrow::ReborrowMut;
 use faer::sparse::{SparseRowMat, SparseRowMatRef, SymbolicSparseRowMat};
 use faer::{Col, Mat, MatMut, MatRef, Par};
 use rayon::prelude::*;
@@ -56,19 +57,23 @@ pub struct SolveStats {
     pub max_residual: f64,
     /// Solves that stopped at the iteration limit or broke down (their last iterate is kept).
     pub failed: u64,
+    /// Wall-clock seconds spent assembling the systems.
+    pub assembly_seconds: f64,
+    /// Wall-clock seconds spent in CG.
+    pub cg_seconds: f64,
 }
 
 /// The assembled system: mass-weighted matrix M (I + dt K), its inverse diagonal, and the
 /// right-hand sides (one column per component).
 struct System {
-    matrix: SparseRowMat<usize, f64>,
+    matrix: SparseRowMat<u32, f64>,
     inv_diag: Col<f64>,
     rhs: Mat<f64>,
 }
 
 /// Applies a CSR matrix row by row in parallel (each row is a fixed-order sum).
 #[derive(Debug)]
-struct ParallelCsr<'a>(SparseRowMatRef<'a, usize, f64>);
+struct ParallelCsr<'a>(SparseRowMatRef<'a, u32, f64>);
 
 impl ParallelCsr<'_> {
     fn apply_column(&self, out: &mut [f64], x: &[f64]) {
@@ -79,8 +84,8 @@ impl ParallelCsr<'_> {
             .with_min_len(ROWS_PER_TASK)
             .for_each(|(i, o)| {
                 let mut s = 0.0;
-                for k in ptr[i]..ptr[i + 1] {
-                    s += vals[k] * x[cols[k]];
+                for k in ptr[i] as usize..ptr[i + 1] as usize {
+                    s += vals[k] * x[cols[k] as usize];
                 }
                 *o = s;
             });
@@ -102,15 +107,25 @@ impl LinOp<f64> for ParallelCsr<'_> {
 
     fn apply(&self, mut out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _st: &mut MemStack) {
         let n = self.0.nrows();
-        let mut x = vec![0.0; n];
-        let mut y = vec![0.0; n];
         for j in 0..rhs.ncols() {
-            for (i, xi) in x.iter_mut().enumerate() {
-                *xi = rhs[(i, j)];
-            }
-            self.apply_column(&mut y, &x);
-            for (i, yi) in y.iter().enumerate() {
-                out[(i, j)] = *yi;
+            let x = rhs.col(j);
+            let y = out.rb_mut().col_mut(j);
+            match (x.try_as_col_major(), y.try_as_col_major_mut()) {
+                (Some(x), Some(y)) => self.apply_column(y.as_slice_mut(), x.as_slice()),
+                // faer's own work vectors are contiguous; this path is for strided views.
+                (_, y) => {
+                    let xs: Vec<f64> = (0..n).map(|i| rhs[(i, j)]).collect();
+                    let mut ys = vec![0.0; n];
+                    self.apply_column(&mut ys, &xs);
+                    match y {
+                        Some(y) => y.as_slice_mut().copy_from_slice(&ys),
+                        None => {
+                            for (i, v) in ys.into_iter().enumerate() {
+                                out[(i, j)] = v;
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -122,6 +137,7 @@ impl LinOp<f64> for ParallelCsr<'_> {
 }
 
 /// Assembles the system for the current positions, densities and viscosities; `vel` holds v*.
+/// None when it has more entries than 32-bit indices hold.
 #[allow(clippy::too_many_arguments)]
 fn assemble<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
     kernel: &K,
@@ -131,11 +147,11 @@ fn assemble<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
     fgrid: &CellGrid<T, D>,
     walls: WallView<'_, T, D>,
     wgrid: &CellGrid<T, D>,
-) -> System {
+) -> Option<System> {
     let n = fluid.pos.len();
     struct Chunk<const D: usize> {
-        counts: Vec<usize>,
-        cols: Vec<usize>,
+        counts: Vec<u32>,
+        cols: Vec<u32>,
         vals: Vec<f64>,
         diag: Vec<f64>,
         rhs: Vec<[f64; D]>,
@@ -174,7 +190,7 @@ fn assemble<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
                         * m_a
                         * (fluid.vol[b] * mu * (-f) * r2 / (r2 + eps2)).to_f64()
                         * inv_rho_a;
-                    c.cols.push(b);
+                    c.cols.push(b as u32);
                     c.vals.push(-k);
                     diag += k;
                 });
@@ -189,9 +205,9 @@ fn assemble<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
                         *r += k * v.to_f64();
                     }
                 });
-                c.cols.push(a);
+                c.cols.push(a as u32);
                 c.vals.push(diag);
-                c.counts.push(c.cols.len() - before);
+                c.counts.push((c.cols.len() - before) as u32);
                 c.diag.push(diag);
                 c.rhs.push(rhs);
             }
@@ -200,7 +216,10 @@ fn assemble<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
         .collect();
 
     let nnz: usize = chunks.iter().map(|c| c.cols.len()).sum();
-    let mut row_ptr = Vec::with_capacity(n + 1);
+    if nnz > u32::MAX as usize {
+        return None;
+    }
+    let mut row_ptr: Vec<u32> = Vec::with_capacity(n + 1);
     let mut cols = Vec::with_capacity(nnz);
     let mut vals = Vec::with_capacity(nnz);
     let mut inv_diag = Col::<f64>::zeros(n);
@@ -220,11 +239,27 @@ fn assemble<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
         vals.extend_from_slice(&c.vals);
     }
     let symbolic = SymbolicSparseRowMat::new_unsorted_checked(n, n, row_ptr, None, cols);
-    System {
+    Some(System {
         matrix: SparseRowMat::new(symbolic, vals),
         inv_diag,
         rhs,
-    }
+    })
+}
+
+/// Largest number of matrix entries the 32-bit indices hold; the builder refuses scenes whose
+/// estimate (`entries_estimate`) exceeds it.
+pub const MAX_ENTRIES: u64 = u32::MAX as u64;
+
+/// Estimated matrix entries for `n` particles at rest spacing with support radius `support`
+/// (in spacings), with 50% margin for compression within the density band: n times the lattice
+/// points in the support ball plus the diagonal.
+pub fn entries_estimate(n: u64, support_over_dp: f64, dim: usize) -> u64 {
+    let ball = if dim == 2 {
+        std::f64::consts::PI * support_over_dp.powi(2)
+    } else {
+        4.0 / 3.0 * std::f64::consts::PI * support_over_dp.powi(3)
+    };
+    (n as f64 * (1.5 * ball + 1.0)).min(u64::MAX as f64) as u64
 }
 
 /// Replaces the velocities `vel` (v*, the state after the explicit forces) by the solution of
@@ -243,7 +278,14 @@ pub fn solve<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
     stats: &mut SolveStats,
 ) -> Vec<Vector<T, D>> {
     let n = fluid.pos.len();
-    let sys = assemble::<T, K, D, MODE>(kernel, eps2, dt, fluid, fgrid, walls, wgrid);
+    let clock = std::time::Instant::now();
+    let Some(sys) = assemble::<T, K, D, MODE>(kernel, eps2, dt, fluid, fgrid, walls, wgrid) else {
+        // Refused at build time by `entries_estimate`; counted, never silent.
+        stats.failed += 1;
+        return fluid.vel.to_vec();
+    };
+    stats.assembly_seconds += clock.elapsed().as_secs_f64();
+    let clock = std::time::Instant::now();
     let op = ParallelCsr(sys.matrix.as_ref());
     let precond = sys.inv_diag.as_diagonal();
     let b_norm = sys.rhs.norm_l2();
@@ -287,5 +329,6 @@ pub fn solve<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
             v[j] = T::of(x[(i, 0)]);
         }
     }
+    stats.cg_seconds += clock.elapsed().as_secs_f64();
     out
 }
