@@ -14,6 +14,7 @@ pub mod grid;
 pub mod health;
 pub mod io;
 pub mod kernel;
+pub mod motion;
 pub mod output;
 pub mod particles;
 pub mod physics;
