@@ -203,8 +203,11 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
         wall_rho0: T::of(wall_rho0),
     };
     let mut plan = ModelPlan::for_scene(scene);
-    if plan.laminar_viscosity && n.viscous_solver == ViscousSolver::Auto && nu_max > 0.0 {
-        // Implicit pays for itself once the explicit viscous limit is below the acoustic one.
+    if plan.bingham && n.viscous_solver == ViscousSolver::Auto && nu_max > 0.0 {
+        // Implicit pays for itself once the soil's viscosity cap pushes the explicit viscous
+        // limit below the acoustic one. Newtonian scenes stay explicit under `auto`: with
+        // dt nu / h^2 >> 1 the lagged no-slip wall velocity biases the implicit solution next
+        // to walls (Morris channel: 6.5% at dt nu / h^2 = 26, 0.46% at 5).
         plan.implicit_viscosity = n.viscous_coef * h * h / nu_max < n.cfl * h / c0;
     }
     if plan.implicit_viscosity {

@@ -297,8 +297,9 @@ pub enum WallModel {
 /// How the laminar viscous term is integrated in time.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum ViscousSolver {
-    /// Implicit when the explicit viscous limit C_v h^2 rho / eta_max at the start is smaller
-    /// than the CFL limit C h / c0, explicit otherwise (the default).
+    /// Implicit when the scene has a Bingham material and the explicit viscous limit
+    /// C_v h^2 rho / eta_max at the start is smaller than the CFL limit C h / c0, explicit
+    /// otherwise (the default).
     #[default]
     Auto,
     /// Explicit, inside the momentum sum; dt obeys the viscous limit.
