@@ -137,7 +137,7 @@ fn gauges_and_profiles_reach_their_csv_files_with_units() {
 
 /// The Rzadkiewicz sand slide, coarse and short (the full run is in the issue 4 note): it
 /// builds with implicit viscosity, runs, writes the soil-surface and free-surface profiles,
-/// and its snapshots carry both phases.
+/// and the state its last snapshot was written from holds both phases.
 #[test]
 fn rzadkiewicz_scenario_runs_with_a_soil_surface_profile() {
     let mut scene = load("rzadkiewicz-1997-sand.sw", Some(0.04));
@@ -186,7 +186,8 @@ fn rzadkiewicz_scenario_runs_with_a_soil_surface_profile() {
     }
     assert!(checked > 10, "{checked} sand surface points checked");
     assert!(profiles.lines().any(|l| l.ends_with(",fluid")));
-    // Both phases in the last snapshot: the material field holds 0 and 1.
+    // A fluid snapshot was written, from a state that still holds both phases (the file's
+    // fields themselves are read back by tests/vtk_readback.rs).
     let snap = std::fs::read_dir(&dir)
         .expect("out")
         .filter_map(|e| e.ok().map(|e| e.path()))

@@ -18,7 +18,7 @@
 //! so the result does not depend on the thread count.
 
 use super::momentum::mu_sum;
-use super::{FluidView, WallView};
+use super::{FluidView, WallView, pair};
 use crate::grid::CellGrid;
 use crate::kernel::Kernel;
 use crate::real::{Real, Vector};
@@ -110,21 +110,15 @@ impl LinOp<f64> for ParallelCsr<'_> {
         for j in 0..rhs.ncols() {
             let x = rhs.col(j);
             let y = out.rb_mut().col_mut(j);
-            match (x.try_as_col_major(), y.try_as_col_major_mut()) {
-                (Some(x), Some(y)) => self.apply_column(y.as_slice_mut(), x.as_slice()),
-                // faer's own work vectors are contiguous; this path is for strided views.
-                (_, y) => {
-                    let xs: Vec<f64> = (0..n).map(|i| rhs[(i, j)]).collect();
-                    let mut ys = vec![0.0; n];
-                    self.apply_column(&mut ys, &xs);
-                    match y {
-                        Some(y) => y.as_slice_mut().copy_from_slice(&ys),
-                        None => {
-                            for (i, v) in ys.into_iter().enumerate() {
-                                out[(i, j)] = v;
-                            }
-                        }
-                    }
+            if let (Some(x), Some(y)) = (x.try_as_col_major(), y.try_as_col_major_mut()) {
+                self.apply_column(y.as_slice_mut(), x.as_slice());
+            } else {
+                // faer's work vectors are contiguous; this path is for strided views.
+                let xs: Vec<f64> = (0..n).map(|i| rhs[(i, j)]).collect();
+                let mut ys = vec![0.0; n];
+                self.apply_column(&mut ys, &xs);
+                for (i, v) in ys.into_iter().enumerate() {
+                    out[(i, j)] = v;
                 }
             }
         }
@@ -136,8 +130,8 @@ impl LinOp<f64> for ParallelCsr<'_> {
     }
 }
 
-/// Assembles the system for the current positions, densities and viscosities; `vel` holds v*.
-/// None when it has more entries than 32-bit indices hold.
+/// Assembles the system for the current positions, densities and viscosities, with the fluid
+/// view's velocities as v*. None when it has more entries than 32-bit indices hold.
 #[allow(clippy::too_many_arguments)]
 fn assemble<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
     kernel: &K,
@@ -149,6 +143,7 @@ fn assemble<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
     wgrid: &CellGrid<T, D>,
 ) -> Option<System> {
     let n = fluid.pos.len();
+    let inv_r2e = |r2: T| T::one() / (r2 + eps2);
     struct Chunk<const D: usize> {
         counts: Vec<u32>,
         cols: Vec<u32>,
@@ -171,7 +166,7 @@ fn assemble<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
             for a in start..end {
                 let xa = fluid.pos[a];
                 let m_a = fluid.mass[a].to_f64();
-                let inv_rho_a = 1.0 / fluid.rho[a].to_f64();
+                let inv_rho_a = T::one() / fluid.rho[a];
                 let mu_a = fluid.visc[a];
                 let mat_a = fluid.material[a];
                 let before = c.cols.len();
@@ -186,20 +181,23 @@ fn assemble<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
                     }
                     let f = kernel.f(r2.sqrt());
                     let mu = mu_sum::<T, MODE>(mu_a, fluid.visc[b], fluid.material[b] == mat_a);
-                    let k = dt
-                        * m_a
-                        * (fluid.vol[b] * mu * (-f) * r2 / (r2 + eps2)).to_f64()
-                        * inv_rho_a;
+                    let rate = pair::laminar_rate(fluid.vol[b], mu, inv_rho_a, f, r2, inv_r2e(r2));
+                    let k = -dt * m_a * rate.to_f64();
                     c.cols.push(b as u32);
                     c.vals.push(-k);
                     diag += k;
                 });
                 wgrid.for_each_neighbour(&xa, walls.pos, |w, _r, r2| {
                     let f = kernel.f(r2.sqrt());
-                    let k = dt
-                        * m_a
-                        * (walls.vol[w] * (mu_a + mu_a) * (-f) * r2 / (r2 + eps2)).to_f64()
-                        * inv_rho_a;
+                    let rate = pair::laminar_rate(
+                        walls.vol[w],
+                        mu_a + mu_a,
+                        inv_rho_a,
+                        f,
+                        r2,
+                        inv_r2e(r2),
+                    );
+                    let k = -dt * m_a * rate.to_f64();
                     diag += k;
                     for (r, v) in rhs.iter_mut().zip(walls.vel_visc[w].iter()) {
                         *r += k * v.to_f64();
@@ -250,8 +248,8 @@ fn assemble<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
 /// estimate (`entries_estimate`) exceeds it.
 pub const MAX_ENTRIES: u64 = u32::MAX as u64;
 
-/// Estimated matrix entries for `n` particles at rest spacing with support radius `support`
-/// (in spacings), with 50% margin for compression within the density band: n times the lattice
+/// Estimated matrix entries for `n` particles at rest spacing with the kernel support radius
+/// `support_over_dp` (in spacings), with 50% margin for compression within the density band: n times the lattice
 /// points in the support ball plus the diagonal.
 pub fn entries_estimate(n: u64, support_over_dp: f64, dim: usize) -> u64 {
     let ball = if dim == 2 {
@@ -262,10 +260,9 @@ pub fn entries_estimate(n: u64, support_over_dp: f64, dim: usize) -> u64 {
     (n as f64 * (1.5 * ball + 1.0)).min(u64::MAX as f64) as u64
 }
 
-/// Replaces the velocities `vel` (v*, the state after the explicit forces) by the solution of
-/// the backward-Euler viscous step of length `dt`; `MODE` is the laminar mode of the momentum
-/// pass (1: mu_a + mu_b; 2: harmonic mean across materials). The fluid view's velocities must
-/// be `vel`'s values.
+/// The velocities after the backward-Euler viscous step of length `dt`, starting from the fluid
+/// view's velocities v* (the state after the explicit forces); `MODE` is the laminar mode of
+/// the momentum pass (1: mu_a + mu_b; 2: harmonic mean across materials).
 #[allow(clippy::too_many_arguments)]
 pub fn solve<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
     kernel: &K,

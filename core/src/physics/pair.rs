@@ -32,7 +32,14 @@ pub fn laminar<T: Real, const D: usize>(
     inv_r2e: T,
     v_ab: &Vector<T, D>,
 ) -> Vector<T, D> {
-    v_ab * (vol_b * mu_sum * inv_rho_a * f * r2 * inv_r2e)
+    v_ab * laminar_rate(vol_b, mu_sum, inv_rho_a, f, r2, inv_r2e)
+}
+
+/// The scalar factor of `laminar` (1/s, non-positive): a_a += rate v_ab. The implicit viscous
+/// step builds its matrix from the same factor.
+#[inline(always)]
+pub fn laminar_rate<T: Real>(vol_b: T, mu_sum: T, inv_rho_a: T, f: T, r2: T, inv_r2e: T) -> T {
+    vol_b * mu_sum * inv_rho_a * f * r2 * inv_r2e
 }
 
 /// Monaghan (1992) artificial viscosity: for approaching pairs (v_ab . x_ab < 0),
