@@ -157,6 +157,31 @@ pub struct WaveComparison {
     pub pearson: f64,
     /// RMS difference over the measured range max - min.
     pub nrmse: f64,
+    /// Time (s) by which the simulated series leads the measured one: the shift of the
+    /// simulated series, within +-[`MAX_LEAD`] s, that correlates best with the record.
+    pub lead: f64,
+    /// Pearson correlation with the simulated series delayed by `lead`.
+    pub pearson_at_lead: f64,
+    /// RMS difference, as `nrmse`, with the simulated series delayed by `lead`.
+    pub nrmse_at_lead: f64,
+}
+
+/// Largest time shift (s) [`compare_wave`] tries when it looks for the simulated series' lead.
+/// NHWAVE's own Enet & Grilli comparison (`compare.m` of its BM2 example) delays its results
+/// by 0.04 to 0.10 s; a quarter second leaves room on both sides of that.
+pub const MAX_LEAD: f64 = 0.25;
+
+/// Pearson correlation and RMS error over the range of `m`, of the series `m` and `s`.
+fn pearson_nrmse(m: &[f64], s: &[f64]) -> (f64, f64) {
+    let n = m.len() as f64;
+    let (ms, ss) = (m.iter().sum::<f64>() / n, s.iter().sum::<f64>() / n);
+    let cov: f64 = m.iter().zip(s).map(|(a, b)| (a - ms) * (b - ss)).sum();
+    let vm: f64 = m.iter().map(|a| (a - ms).powi(2)).sum();
+    let vs: f64 = s.iter().map(|b| (b - ss).powi(2)).sum();
+    let rms = (m.iter().zip(s).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / n).sqrt();
+    let range = m.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        - m.iter().copied().fold(f64::INFINITY, f64::min);
+    (cov / (vm * vs).sqrt(), rms / range)
 }
 
 /// Compares a simulated series (ts, ys) with a measured one (tm, ym) on the measured times
@@ -164,8 +189,10 @@ pub struct WaveComparison {
 pub fn compare_wave(ts: &[f64], ys: &[f64], tm: &[f64], ym: &[f64], until: f64) -> WaveComparison {
     let idx: Vec<usize> = (0..tm.len()).filter(|&i| tm[i] <= until + 1e-9).collect();
     let m: Vec<f64> = idx.iter().map(|&i| ym[i]).collect();
-    let s: Vec<f64> = idx.iter().map(|&i| interpolate(ts, ys, tm[i])).collect();
     let t: Vec<f64> = idx.iter().map(|&i| tm[i]).collect();
+    let delayed =
+        |lead: f64| -> Vec<f64> { t.iter().map(|&x| interpolate(ts, ys, x - lead)).collect() };
+    let s = delayed(0.0);
     let max = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
     let threshold = 0.2 * m.iter().map(|x| x.abs()).fold(0.0, f64::max);
@@ -174,17 +201,47 @@ pub fn compare_wave(ts: &[f64], ys: &[f64], tm: &[f64], ym: &[f64], until: f64) 
             .position(|x| x.abs() > threshold)
             .map_or(f64::NAN, |k| t[k])
     };
-    let n = m.len() as f64;
-    let (ms, ss) = (m.iter().sum::<f64>() / n, s.iter().sum::<f64>() / n);
-    let cov: f64 = m.iter().zip(&s).map(|(a, b)| (a - ms) * (b - ss)).sum();
-    let vm: f64 = m.iter().map(|a| (a - ms).powi(2)).sum();
-    let vs: f64 = s.iter().map(|b| (b - ss).powi(2)).sum();
-    let rms = (m.iter().zip(&s).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / n).sqrt();
+    let (pearson, nrmse) = pearson_nrmse(&m, &s);
+    // Shifts in steps of the record's sampling interval; the simulated series is held at its
+    // first value before it starts (still water).
+    let step = if t.len() > 1 { t[1] - t[0] } else { MAX_LEAD };
+    let shifts = (MAX_LEAD / step).round() as i64;
+    let (mut lead, mut at_lead) = (0.0, (pearson, nrmse));
+    for k in -shifts..=shifts {
+        let shift = k as f64 * step;
+        let r = pearson_nrmse(&m, &delayed(shift));
+        if r.0 > at_lead.0 {
+            (lead, at_lead) = (shift, r);
+        }
+    }
     WaveComparison {
         crest: [max(&s), max(&m)],
         trough: [min(&s), min(&m)],
         arrival: [first(&s), first(&m)],
-        pearson: cov / (vm * vs).sqrt(),
-        nrmse: rms / (max(&m) - min(&m)),
+        pearson,
+        nrmse,
+        lead,
+        pearson_at_lead: at_lead.0,
+        nrmse_at_lead: at_lead.1,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A wave packet and the same packet 60 ms earlier: the lead is found to the sampling
+    /// interval, and with it the correlation is one and the error nought.
+    #[test]
+    fn compare_wave_finds_the_lead() {
+        let packet = |t: f64| (-((t - 1.0) / 0.2).powi(2)).exp() * (8.0 * t).sin();
+        let tm: Vec<f64> = (0..=1000).map(|i| 0.002 * i as f64).collect();
+        let ym: Vec<f64> = tm.iter().map(|&t| packet(t)).collect();
+        let ts: Vec<f64> = (0..=200).map(|i| 0.01 * i as f64).collect();
+        let ys: Vec<f64> = ts.iter().map(|&t| packet(t + 0.06)).collect();
+        let c = compare_wave(&ts, &ys, &tm, &ym, 2.0);
+        assert!((c.lead - 0.06).abs() < 0.0021, "{c:?}");
+        assert!(c.pearson < 0.9 && c.pearson_at_lead > 0.999, "{c:?}");
+        assert!(c.nrmse_at_lead < 0.01 && c.nrmse > 0.1, "{c:?}");
     }
 }

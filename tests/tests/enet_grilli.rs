@@ -165,7 +165,8 @@ fn run_case<T: Real>(case: u32, free: bool, spacing: Option<f64>, until: f64) ->
         match (g, cols[k]) {
             (Some(g), Some(c)) => println!(
                 "  gauge {} ({x:.3}, {y}) vs column {c}: crest {:+.2} mm (lab {:+.2}), trough {:+.2} mm (lab {:+.2}), \
-                 arrival {:.3} s (lab {:.3}), Pearson {:.3}, NRMSE {:.3}",
+                 arrival {:.3} s (lab {:.3}), Pearson {:.3}, NRMSE {:.3}; leads by {:+.3} s, delayed by that: \
+                 Pearson {:.3}, NRMSE {:.3}",
                 k + 1,
                 1e3 * g.crest[0],
                 1e3 * g.crest[1],
@@ -174,7 +175,10 @@ fn run_case<T: Real>(case: u32, free: bool, spacing: Option<f64>, until: f64) ->
                 g.arrival[0],
                 g.arrival[1],
                 g.pearson,
-                g.nrmse
+                g.nrmse,
+                g.lead,
+                g.pearson_at_lead,
+                g.nrmse_at_lead
             ),
             _ => {
                 let [hi, lo] = peak(&eta[k]);
