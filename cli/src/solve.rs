@@ -115,7 +115,7 @@ pub fn report_outcome(
         Err(SolveError::Run(RunError::Health { error, .. })) => {
             eprintln!("error: the run stopped: {error}");
             eprintln!(
-                "the output written before the failure (snapshots, gauges.csv, run.json) is in {}",
+                "the output written up to the failure (snapshots, the last one the failed state; gauges.csv; run.json) is in {}",
                 out.display()
             );
             ExitCode::from(1)

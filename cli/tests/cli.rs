@@ -156,5 +156,23 @@ fn a_failing_run_exits_1_and_keeps_its_last_output() {
         d.join("o").join("scenario.pvd").exists(),
         "last good output kept"
     );
+    // The failed state is the series' last frame, at the time the run stopped.
+    let pvd = std::fs::read_to_string(d.join("o").join("scenario.pvd")).expect("pvd");
+    let last: f64 = pvd
+        .rsplit("timestep=\"")
+        .next()
+        .and_then(|t| t.split('"').next())
+        .and_then(|t| t.parse().ok())
+        .expect("a timestep in the pvd");
+    let stopped: f64 = json
+        .split("\"simulated_time\":")
+        .nth(1)
+        .and_then(|t| t.split([',', '\n']).next())
+        .and_then(|t| t.trim().parse().ok())
+        .expect("simulated_time in run.json");
+    assert!(
+        (last - stopped).abs() < 1e-9,
+        "last frame at {last} s, stopped at {stopped} s"
+    );
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -501,9 +501,16 @@ fn run_in_pool<T: Real, const D: usize>(
     let steps0 = sim.steps;
     while sim.time < opts.until {
         if let Err(error) = sim.step(opts.until) {
+            // The state the check failed on becomes the series' last frame: it shows where the
+            // run went wrong. A write error here must not hide the health error.
+            let last = snaps.as_mut().map(|s| s.write(sim));
             let wall = start.elapsed().as_secs_f64();
             let count = snaps.as_ref().map_or(0, |s| s.count);
-            let rep = report(sim, threads, wall, count, format!("failed: {error}"));
+            let mut status = format!("failed: {error}");
+            if let Some(Err(e)) = last {
+                status.push_str(&format!("; the failed state could not be written: {e}"));
+            }
+            let rep = report(sim, threads, wall, count, status);
             if let Some(dir) = &opts.out_dir {
                 write_string_atomic(&dir.join("run.json"), &to_json(&rep))?;
             }
