@@ -215,10 +215,6 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
             WallModel::Repulsive => dp,
             WallModel::Dummy => 0.75 * dp,
         }),
-        body_repulsion_range: T::of(match n.wall_model {
-            WallModel::Repulsive => dp,
-            WallModel::Dummy => 0.9 * dp,
-        }),
         nu_max,
         dt_coef: [n.cfl, n.force_coef, n.viscous_coef],
         // A particle counts as lost once it is a spacing beyond the domain (past the centre of

@@ -66,15 +66,6 @@ pub struct Params<T: Real, const D: usize> {
     /// rest distance of fluid and wall, and a still column bounces on it: a measured 3% to
     /// 13% growing pressure oscillation over 3 s in the 3D tank.)
     pub repulsion_range: T,
-    /// Repulsion range of rigid-body particles (m): dp for repulsive walls; 0.9 dp for dummy
-    /// walls. A body's particles sit on a cubic lattice, and a fluid particle pressed against
-    /// a moving body gets into it through the middle of a lattice face, 0.71 dp from its four
-    /// corners; once inside, at a cell's centre (0.87 dp from its eight), nothing pushes it
-    /// out. With 0.75 dp the barrier at a face is 0.08 D per unit mass (1.6 m/s of relative
-    /// speed in the Enet & Grilli scene, D = 17 m2/s2): its slide at 0.02 m took in fluid particles that
-    /// reached 162 kPa and blew up at 0.34 s. With 0.9 dp it is 4 D (12 m/s there); the
-    /// backstop still leaves a particle at the rest distance dp alone.
-    pub body_repulsion_range: T,
     /// Largest kinematic viscosity (m2/s).
     pub nu_max: f64,
     /// dt coefficients: CFL, force, viscous.
@@ -490,8 +481,6 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
             alpha_c0_h: s.params.alpha_c0_h,
             repulsion: s.params.repulsion,
             r0: s.params.repulsion_range,
-            r0_body: s.params.body_repulsion_range,
-            first_body: s.bodies.first().map_or(s.walls.len(), |b| b.first),
         };
         let mut acc = std::mem::take(&mut s.fluid.acc);
         let out = &mut acc;
@@ -573,7 +562,7 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
         let consts = BodyForceConsts {
             eps2: T::of(0.01 * s.params.h * s.params.h),
             repulsion: s.params.repulsion,
-            r0: s.params.body_repulsion_range,
+            r0: s.params.repulsion_range,
         };
         let gravity = Vector3::from_fn(|d, _| {
             if d < D {

@@ -20,12 +20,8 @@ pub struct MomentumConsts<T: Real, const D: usize> {
     pub alpha_c0_h: T,
     /// Repulsion strength D (m2/s2).
     pub repulsion: T,
-    /// Repulsion range r0 of static wall particles.
+    /// Repulsion range r0.
     pub r0: T,
-    /// Repulsion range r0 of body particles (`Params::body_repulsion_range`).
-    pub r0_body: T,
-    /// Index of the first body particle among the wall particles (static walls come first).
-    pub first_body: usize,
 }
 
 /// mu_a + mu_b for mode 1 and within a material; for mode 2 across materials twice the
@@ -132,7 +128,7 @@ pub fn run<
                     c.eps2,
                     &(va - walls.vel_visc[w]),
                     c.repulsion,
-                    if w < c.first_body { c.r0 } else { c.r0_body },
+                    c.r0,
                 );
             });
             *out = acc;

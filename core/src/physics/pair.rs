@@ -175,49 +175,6 @@ mod tests {
         assert!(a[1] > 0.0 && a[0] == 0.0);
     }
 
-    /// The work per unit mass, in units of D, to push a particle along the normal of a square
-    /// lattice face (four wall particles dp apart) from outside the repulsion range to the
-    /// face's centre: the barrier `Params::body_repulsion_range` is chosen by.
-    fn face_barrier(r0_over_dp: f64) -> f64 {
-        use nalgebra::Vector3;
-        let (dp, strength) = (1.0f64, 1.0f64);
-        let r0 = r0_over_dp * dp;
-        let corners = [(0.5, 0.5), (0.5, -0.5), (-0.5, 0.5), (-0.5, -0.5)];
-        let n = 20_000;
-        let (start, dz) = (r0, r0 / n as f64);
-        (0..n)
-            .map(|k| {
-                let z = start - (k as f64 + 0.5) * dz;
-                let push: f64 = corners
-                    .iter()
-                    .map(|&(x, y)| {
-                        let r = Vector3::new(-x * dp, -y * dp, z);
-                        repulsion(strength, r0, &r, r.norm_squared())[2]
-                    })
-                    .sum();
-                push * dz
-            })
-            .sum()
-    }
-
-    #[test]
-    fn a_lattice_face_holds_back_with_a_range_of_nine_tenths() {
-        // Analytic: 4 [q^12 / 12 - q^4 / 4 + 1 / 6] at q = r0 / (dp / sqrt 2).
-        let exact = |r: f64| {
-            let q: f64 = r * 2f64.sqrt();
-            4.0 * (q.powi(12) / 12.0 - q.powi(4) / 4.0 + 1.0 / 6.0)
-        };
-        for r in [0.75, 0.9] {
-            let w = face_barrier(r);
-            assert!(
-                (w / exact(r) - 1.0).abs() < 1e-4,
-                "{r}: {w} vs {}",
-                exact(r)
-            );
-        }
-        assert!(face_barrier(0.75) < 0.08 && face_barrier(0.9) > 4.0);
-    }
-
     #[test]
     fn diffusion_is_zero_for_the_hydrostatic_difference() {
         use crate::eos::{Tait, hydrostatic_density};
