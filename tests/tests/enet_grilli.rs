@@ -16,6 +16,9 @@
 //! water over it falls and the other gauges are still. The whole 2 s comparisons are ignored
 //! tests: they do not yet meet the agreement asked for (Pearson >= 0.8 and NRMSE <= 0.25 at
 //! every gauge with a record); the measured gaps are in their reasons and in the issue note.
+//! Each comparison also prints how far the simulated series leads the record and the Pearson
+//! and NRMSE with that lead taken out (`compare_wave`): the coarse runs lead by 0.07 to 0.20 s,
+//! as NHWAVE's runs do (its BM2 `compare.m` delays them by 0.04 to 0.10 s to compare).
 //! `cargo test --release -p slidewave-tests --test enet_grilli -- --ignored --nocapture` runs
 //! them (about 20 min each on two cores).
 
@@ -266,13 +269,13 @@ fn agrees(o: &Outcome) {
 }
 
 #[test]
-#[ignore = "does not match yet (d120, law, 0.03 m: gauge 1 Pearson 0.60 NRMSE 0.60, gauge 4 NRMSE 0.30; gauge 2 passes; issue 5 note)"]
+#[ignore = "does not match yet (d120, law, 0.03 m: gauge 1 Pearson 0.60 NRMSE 0.60, gauge 4 NRMSE 0.30; gauge 2 passes; every gauge leads its record by 0.08 to 0.20 s; issue 5 note)"]
 fn d120_law_coarse_f64() {
     agrees(&run_case::<f64>(120, false, None, 2.0));
 }
 
 #[test]
-#[ignore = "f32 twin of d120_law_coarse_f64 (not run on the sech-mound scenario yet)"]
+#[ignore = "does not match yet (f32 twin of d120_law_coarse_f64: gauge 1 Pearson 0.71 NRMSE 0.51, gauge 4 NRMSE 0.29; gauge 2 passes; issue 5 note)"]
 fn d120_law_coarse_f32() {
     agrees(&run_case::<f32>(120, false, None, 2.0));
 }
@@ -297,7 +300,7 @@ fn d189_law_coarse_f64() {
 }
 
 #[test]
-#[ignore = "fine run (0.02 m, about 3 h on two cores); not run yet"]
+#[ignore = "fails: at 0.02 m a fluid particle caught between the slide and the bed blows the run up at 0.34 s (issue 5 note)"]
 fn d120_law_fine_f64() {
     agrees(&run_case::<f64>(120, false, Some(0.02), 2.0));
 }
