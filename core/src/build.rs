@@ -2,7 +2,7 @@
 //! derives the model plan and primes the first accelerations.
 
 use crate::eos::{Tait, hydrostatic_density};
-use crate::geometry::{place_fluid, place_walls};
+use crate::geometry::{place_fluid, place_walls, wall_distance};
 use crate::grid::CellGrid;
 use crate::particles::{FluidParticles, WallParticles};
 use crate::physics::implicit_viscosity::{self, SolveStats};
@@ -83,6 +83,10 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
             depth,
             wall_pos.len(),
             up,
+            &|p: &[f64]| {
+                let p = Vector::<f64, D>::from_fn(|d, _| p[d]);
+                scene.walls.iter().any(|w| wall_distance(w, &p) < 0.0)
+            },
         );
         if body.is_empty() || body.volume <= 0.0 {
             return Err(BuildError::EmptyBody(spec.name.clone()));
@@ -143,7 +147,7 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
 
     let wall_rho0 = scene.fluids[0].density;
     let nw = wall_pos.len();
-    let walls = WallParticles::<T, D> {
+    let mut walls = WallParticles::<T, D> {
         pos: wall_pos
             .iter()
             .map(|p| vector_from::<T, D>(p.as_slice()))
@@ -156,6 +160,15 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
         vol: vec![T::of(cell); nw],
         vel_visc: vec![Vector::zeros(); nw],
     };
+    // Keel particles act by the repulsive backstop alone (`rigid::keel_points`): without mass
+    // and volume they drop out of every pressure, viscous and continuity sum.
+    for body in &bodies {
+        let end = body.first + body.len();
+        for w in end - body.keel..end {
+            walls.mass[w] = T::zero();
+            walls.vol[w] = T::zero();
+        }
+    }
 
     let fluid_grid = CellGrid::<T, D>::new(
         &scene.domain.min,

@@ -61,8 +61,11 @@ pub struct Body {
     pub first: usize,
     /// A 2D body (rotation about the third axis only).
     pub planar: bool,
-    /// Particle offsets from the centre of mass in the body frame (m).
+    /// Particle offsets from the centre of mass in the body frame (m): the shell's, then the
+    /// keel's.
     pub local: Vec<Vector3<f64>>,
+    /// Number of keel particles, the last of `local` (`keel_points`): repulsion only.
+    pub keel: usize,
     /// Unit direction of a sliding or prescribed motion.
     direction: Vector3<f64>,
     /// Unit bed normal of a sliding motion.
@@ -87,19 +90,16 @@ fn unit(v: &[f64]) -> Vector3<f64> {
     if n > 0.0 { e / n } else { e }
 }
 
-/// Calls `f` with the lattice points (i + 1/2) s of `shape`'s bounding box that lie inside it
-/// (three components; the walk is the fluid placement's).
-fn lattice_points(shape: &RegionShape, dim: usize, s: f64, mut f: impl FnMut(&[f64; 3])) {
-    let domain = Aabb::new(&vec![-1e30; dim], &vec![1e30; dim]);
-    let b = shape.bounds(&domain);
+/// Calls `f` with the lattice points (i + 1/2) s of the box `b` (three components; the walk
+/// is the fluid placement's).
+fn lattice_walk(b: &Aabb, s: f64, mut f: impl FnMut([f64; 3])) {
+    let dim = b.min.len();
     let mut visit = |idx: &[i64]| {
         let mut p = [0.0; 3];
         for (d, i) in idx.iter().enumerate() {
             p[d] = (*i as f64 + 0.5) * s;
         }
-        if shape.contains(&p[..dim]) {
-            f(&p);
-        }
+        f(p);
     };
     if dim == 2 {
         for_lattice_in::<2>(&b.min, &b.max, s, |idx| visit(&idx));
@@ -108,12 +108,65 @@ fn lattice_points(shape: &RegionShape, dim: usize, s: f64, mut f: impl FnMut(&[f
     }
 }
 
+/// The bounding box of `shape` (the shape's own, not cut by a domain).
+fn shape_bounds(shape: &RegionShape, dim: usize) -> Aabb {
+    shape.bounds(&Aabb::new(&vec![-1e30; dim], &vec![1e30; dim]))
+}
+
+/// Calls `f` with the lattice points (i + 1/2) s of `shape`'s bounding box that lie inside it
+/// (three components).
+fn lattice_points(shape: &RegionShape, dim: usize, s: f64, mut f: impl FnMut(&[f64; 3])) {
+    lattice_walk(&shape_bounds(shape, dim), s, |p| {
+        if shape.contains(&p[..dim]) {
+            f(&p);
+        }
+    });
+}
+
+/// The keel of a body that moves along a bed: the lattice points (spacing `dp`) outside
+/// `shape` from which the shape lies within one spacing along the bed normal `normal`, i.e.
+/// one layer of points under the body's base and rim (three components).
+///
+/// Why: the body's particles and the fluid's both sit on one axis-aligned lattice, so on a
+/// sloping bed the body's lowest particles are 0 to 1 spacing above the bed plane, and so are
+/// the fluid particles on the bed in its path. Where a body particle is the higher, it
+/// presses the fluid particle into the bed or through a face of the body's own lattice
+/// (0.71 dp from four particles, where the backstop of range 0.75 dp barely acts), and the
+/// fine Enet & Grilli run blew up on such particles at 0.34 s. The keel's particles lie under
+/// every fluid particle in the path and lift it instead. They act by the repulsive backstop
+/// only (the builder gives them no mass or volume), so the bed is not counted twice in the
+/// pressure, viscous and continuity sums.
+fn keel_points(shape: &RegionShape, dim: usize, dp: f64, normal: &Vector3<f64>) -> Vec<[f64; 3]> {
+    let mut b = shape_bounds(shape, dim);
+    for d in 0..dim {
+        b.min[d] -= dp;
+        b.max[d] += dp;
+    }
+    let mut keel = Vec::new();
+    lattice_walk(&b, dp, |p| {
+        if shape.contains(&p[..dim]) {
+            return;
+        }
+        // The shape within one spacing along the normal, tested at quarter spacings so a
+        // rim thinner than a spacing is found too.
+        let under = (1..=4).any(|k| {
+            let s = 0.25 * k as f64 * dp;
+            let q: Vec<f64> = (0..dim).map(|d| p[d] + s * normal[d]).collect();
+            shape.contains(&q)
+        });
+        if under {
+            keel.push(p);
+        }
+    });
+    keel
+}
+
 /// Upper bound of the number of particle-lattice points of a shape (for size checks before
 /// any allocation): its bounding box's volume over dp^dim.
 pub fn lattice_estimate(shape: &RegionShape, dim: usize, dp: f64) -> f64 {
-    let domain = Aabb::new(&vec![-1e30; dim], &vec![1e30; dim]);
-    let b = shape.bounds(&domain);
-    (0..dim).map(|d| (b.len(d) / dp).max(0.0) + 1.0).product()
+    let b = shape_bounds(shape, dim);
+    // Two more layers per axis: the keel reaches one spacing beyond the shape.
+    (0..dim).map(|d| (b.len(d) / dp).max(0.0) + 3.0).product()
 }
 
 /// Polygon moments about the origin: area A (signed by orientation made positive), first
@@ -302,9 +355,12 @@ fn sech_mound_moments(size: [f64; 3], cutoff: f64) -> (f64, Vector3<f64>, Matrix
 
 impl Body {
     /// Builds a body from its scene description: mass properties from the shape's exact
-    /// moments, particles on the fluid's lattice (dp) within `depth` of the outside. Returns
-    /// the body and its particles' initial positions (three components). `first` is the
-    /// index its particles start at in the wall store; `up` is the vertical unit vector.
+    /// moments, particles on the fluid's lattice (dp) within `depth` of the outside, and for
+    /// sliding and prescribed motion a keel under them (`keel_points`). Returns the body and
+    /// its particles' initial positions (three components). `first` is the
+    /// index its particles start at in the wall store; `up` is the vertical unit vector;
+    /// `in_wall` tells a point inside a static wall, where alone the keel is kept (no fluid
+    /// is placed there, so a keel point never sits on a fluid particle).
     ///
     /// A body that reaches outside `domain` (a slide cut by a symmetry wall) keeps only the
     /// particles inside it, and its mass properties are those of the part inside, summed on
@@ -317,13 +373,12 @@ impl Body {
         depth: f64,
         first: usize,
         up: Vector3<f64>,
+        in_wall: &dyn Fn(&[f64]) -> bool,
     ) -> (Body, Vec<Vector3<f64>>) {
         let dim = domain.min.len();
         let inside_domain =
             |p: &[f64]| (0..dim).all(|d| p[d] >= domain.min[d] && p[d] <= domain.max[d]);
-        let bounds = spec
-            .shape
-            .bounds(&Aabb::new(&vec![-1e30; dim], &vec![1e30; dim]));
+        let bounds = shape_bounds(&spec.shape, dim);
         let clipped =
             (0..dim).any(|d| bounds.min[d] < domain.min[d] || bounds.max[d] > domain.max[d]) && {
                 // Only a shape that really has lattice points outside is clipped.
@@ -365,16 +420,6 @@ impl Body {
             }
             v
         };
-        let mut particles = Vec::new();
-        for (key, x) in &points {
-            let near_outside = offsets.iter().any(|o| {
-                let q: Vec<i64> = key.iter().zip(o).map(|(a, b)| a + b).collect();
-                !inside.contains(&q)
-            });
-            if near_outside && inside_domain(&x.as_slice()[..dim]) {
-                particles.push(*x);
-            }
-        }
         let (direction, normal) = match &spec.motion {
             BodyMotion::Sliding { direction, .. } | BodyMotion::Prescribed { direction, .. } => {
                 let t = unit(direction);
@@ -388,6 +433,26 @@ impl Body {
             }
             BodyMotion::Free => (Vector3::zeros(), Vector3::zeros()),
         };
+        let mut particles = Vec::new();
+        for (key, x) in &points {
+            let near_outside = offsets.iter().any(|o| {
+                let q: Vec<i64> = key.iter().zip(o).map(|(a, b)| a + b).collect();
+                !inside.contains(&q)
+            });
+            if near_outside && inside_domain(&x.as_slice()[..dim]) {
+                particles.push(*x);
+            }
+        }
+        let shell = particles.len();
+        if normal != Vector3::zeros() {
+            particles.extend(
+                keel_points(&spec.shape, dim, dp, &normal)
+                    .into_iter()
+                    .filter(|p| inside_domain(&p[..dim]) && in_wall(&p[..dim]))
+                    .map(|p| Vector3::new(p[0], p[1], p[2])),
+            );
+        }
+        let keel = particles.len() - shell;
         let body = Body {
             name: spec.name.clone(),
             motion: spec.motion.clone(),
@@ -409,6 +474,7 @@ impl Body {
             first,
             planar: dim == 2,
             local: particles.iter().map(|x| x - centre).collect(),
+            keel,
             direction,
             normal,
             drive: 0.0,
@@ -616,6 +682,7 @@ mod tests {
             0.06,
             0,
             Vector3::z(),
+            &|_| true,
         );
         let half = 2.0 / 3.0 * std::f64::consts::PI * 1e-3;
         assert!((b.volume - half).abs() < 0.02 * half, "{}", b.volume);
@@ -645,6 +712,7 @@ mod tests {
             0.03,
             0,
             Vector3::new(0.0, 1.0, 0.0),
+            &|_| true,
         );
         assert!((b.volume - 0.125).abs() < 1e-12, "{}", b.volume);
         assert!((b.start - Vector3::new(1.0 / 3.0, 5.0 / 6.0, 0.0)).norm() < 1e-12);
@@ -668,6 +736,7 @@ mod tests {
             0.03,
             0,
             Vector3::new(0.0, 0.0, 1.0),
+            &|_| true,
         );
         let v = 4.0 / 3.0 * std::f64::consts::PI * 1e-3;
         assert!((s.volume - v).abs() < 1e-12, "{}", s.volume);
@@ -751,7 +820,15 @@ mod tests {
             stop_after: Some(0.1),
         };
         let tri = RegionShape::Polygon(vec![[0.0, 1.0], [0.5, 1.0], [0.5, 0.5]]);
-        let (mut b, _) = Body::new(&spec(tri, motion), &big(2), 0.02, 0.06, 0, Vector3::y());
+        let (mut b, _) = Body::new(
+            &spec(tri, motion),
+            &big(2),
+            0.02,
+            0.06,
+            0,
+            Vector3::y(),
+            &|_| true,
+        );
         let g = Vector3::new(0.0, -9.81, 0.0);
         b.accelerate(Vector3::zeros(), Vector3::zeros(), g, 0.0);
         let a = 9.81 / 2f64.sqrt();
@@ -786,6 +863,63 @@ mod tests {
     }
 
     #[test]
+    fn a_slide_has_a_keel_one_layer_under_its_base_and_only_inside_the_bed() {
+        // The Heinrich block on its 45 degree slope: the bed is the line x + y = 1 below it.
+        let dir = vec![1.0, -1.0];
+        let motion = BodyMotion::Sliding {
+            direction: dir,
+            friction: 0.0,
+            stop_after: None,
+        };
+        let tri = RegionShape::Polygon(vec![[0.0, 1.0], [0.5, 1.0], [0.5, 0.5]]);
+        let dp = 0.02;
+        let in_bed = |p: &[f64]| p[0] + p[1] < 1.0;
+        let (b, parts) = Body::new(
+            &spec(tri.clone(), motion.clone()),
+            &big(2),
+            dp,
+            0.06,
+            0,
+            Vector3::y(),
+            &in_bed,
+        );
+        // The hypotenuse runs along a lattice diagonal, 25 points x + y = 0.98 lie 0.014 m
+        // under it (the next diagonal, 0.028 m, is beyond one spacing).
+        assert!(b.keel > 20 && b.keel <= 25, "{}", b.keel);
+        let normal = Vector3::new(1.0, 1.0, 0.0) / 2f64.sqrt();
+        let keel = &parts[parts.len() - b.keel..];
+        for p in keel {
+            assert!(!tri.contains(&[p.x, p.y]) && in_bed(&[p.x, p.y]));
+            // Within one spacing under the base, and not beside it.
+            let below = (1.0 - p.x - p.y) / 2f64.sqrt();
+            assert!(below > 0.0 && below <= dp + 1e-12, "{below}");
+            let q = p + normal * below;
+            assert!((0.0..=0.5).contains(&q.x), "{q}");
+        }
+        // Above a bed, or in free motion, there is none.
+        let (b, _) = Body::new(
+            &spec(tri.clone(), motion),
+            &big(2),
+            dp,
+            0.06,
+            0,
+            Vector3::y(),
+            &|_| false,
+        );
+        assert_eq!(b.keel, 0);
+        let (b, _) = Body::new(
+            &spec(tri, BodyMotion::Free),
+            &big(2),
+            dp,
+            0.06,
+            0,
+            Vector3::y(),
+            &in_bed,
+        );
+        assert_eq!(b.keel, 0);
+    }
+
+    #[test]
     fn prescribed_series_interpolates_and_free_body_falls_and_spins() {
         let law = PrescribedLaw::Series {
             time: vec![0.0, 1.0, 2.0],
@@ -804,6 +938,7 @@ mod tests {
             0.03,
             0,
             Vector3::y(),
+            &|_| true,
         );
         let g = Vector3::new(0.0, -9.81, 0.0);
         let torque = Vector3::new(0.0, 0.0, 1.0);
