@@ -115,6 +115,18 @@ pub fn enet_grilli_record(name: &str) -> LabRecord {
     r
 }
 
+/// Record column (1-based, as in the file) each gauge is compared with. In the d120 file
+/// columns 4 and 5 are one record twice (tests/data/SOURCES.md); the d120 law run's gauge 4
+/// matches it (trough -9.8 mm against -6.7) far better than its gauge 3 (-16.4 mm), so it is
+/// taken as gauge 4's and gauge 3 has no record in d120.
+pub fn enet_grilli_columns(case: u32) -> [Option<usize>; 4] {
+    if case == 120 {
+        [Some(2), Some(3), None, Some(5)]
+    } else {
+        [Some(2), Some(3), Some(4), Some(5)]
+    }
+}
+
 /// Centred moving average over `n` samples (n odd), shorter at the ends: the raw gauge
 /// records carry sample-to-sample noise of a few tenths of a millimetre.
 pub fn moving_average(x: &[f64], n: usize) -> Vec<f64> {

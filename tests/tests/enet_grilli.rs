@@ -26,24 +26,12 @@ use slidewave_core::gauges::surface_elevation;
 use slidewave_core::{Real, Scene, build};
 use slidewave_dsl::{CompileOptions, compile};
 use slidewave_tests::{
-    WaveComparison, advance, compare_wave, enet_grilli_record, interpolate, moving_average,
-    scenarios_dir,
+    WaveComparison, advance, compare_wave, enet_grilli_columns, enet_grilli_record, interpolate,
+    moving_average, scenarios_dir,
 };
 
 const LAW_LINE: &str =
     "moves along (cos(theta), 0, -sin(theta)) by law a0 1.12 m/s2 terminal 1.70 m/s";
-/// Record column (1-based, as in the file) each gauge is compared with. In the d120 file
-/// columns 4 and 5 are one record twice (tests/data/SOURCES.md); the d120 law run's gauge 4
-/// matches it (trough -9.8 mm against -6.7) far better than its gauge 3 (-16.4 mm), so it is
-/// taken as gauge 4's and gauge 3 has no record in d120.
-fn columns(case: u32) -> [Option<usize>; 4] {
-    if case == 120 {
-        [Some(2), Some(3), None, Some(5)]
-    } else {
-        [Some(2), Some(3), Some(4), Some(5)]
-    }
-}
-
 /// The scenarios' gauges (x, y) in m for submergence `case` mm: gauge 1 above the slide's
 /// middle x0 = 0.1 + (d + T / cos 15) / tan 15, the others the lab's.
 fn gauges(case: u32) -> [[f64; 2]; 4] {
@@ -110,7 +98,7 @@ fn run_case<T: Real>(case: u32, free: bool, spacing: Option<f64>, until: f64) ->
         disp.push(sim.bodies[0].displacement);
     }
     let lab = enet_grilli_record(&format!("enet_grilli_2007_d{case}mm__nhwave.dat"));
-    let cols = columns(case);
+    let cols = enet_grilli_columns(case);
     let gauges: Vec<Option<WaveComparison>> = cols
         .iter()
         .enumerate()

@@ -1,0 +1,96 @@
+//! Compares the gauges of an Enet & Grilli run made with `slidewave run` against the lab's
+//! records, with the definitions the `enet_grilli` tests use (`compare_wave`, the records
+//! smoothed over 5 samples), and prints one markdown table row per gauge.
+//!
+//! `cargo run --release -p slidewave-tests --example enet_grilli_table -- RUN/gauges.csv 120 "d120 law f64"`
+//!
+//! The CSV's time column comes first; the slide's displacement column and the four surface
+//! columns are found by their headers ("slide displacement", "surface at"), in file order.
+
+use slidewave_tests::{
+    compare_wave, enet_grilli_columns, enet_grilli_record, interpolate, moving_average,
+};
+
+fn main() -> Result<(), String> {
+    let args: Vec<String> = std::env::args().collect();
+    let [_, csv, case, label] = args.as_slice() else {
+        return Err("usage: enet_grilli_table GAUGES_CSV 120|189 LABEL".into());
+    };
+    let case: u32 = case.parse().map_err(|e| format!("case {case}: {e}"))?;
+    let text = std::fs::read_to_string(csv).map_err(|e| format!("{csv}: {e}"))?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().ok_or("empty file")?.split(',').collect();
+    let surface: Vec<usize> = (0..header.len())
+        .filter(|&i| header[i].contains("surface at"))
+        .collect();
+    let disp = (0..header.len()).find(|&i| header[i].contains("displacement"));
+    if surface.len() != 4 {
+        return Err(format!("{} surface columns, 4 expected", surface.len()));
+    }
+    let mut t = Vec::new();
+    let mut eta: [Vec<f64>; 4] = Default::default();
+    let mut s = Vec::new();
+    for (n, l) in lines.enumerate() {
+        let v: Vec<f64> = l
+            .split(',')
+            .map(|x| x.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|e| format!("line {}: {e}", n + 2))?;
+        t.push(v[0]);
+        for (k, &c) in surface.iter().enumerate() {
+            eta[k].push(v[c]);
+        }
+        if let Some(c) = disp {
+            s.push(v[c]);
+        }
+    }
+    let until = t.last().copied().unwrap_or(0.0).min(2.0);
+    let lab = enet_grilli_record(&format!("enet_grilli_2007_d{case}mm__nhwave.dat"));
+    println!(
+        "{label}: to {until:.3} s; slide displacement at 1 s {:.3} m (lab {:.3}), at {until:.2} s {:.3} m (lab {:.3})",
+        interpolate(&t, &s, 1.0),
+        interpolate(&lab.time, &lab.displacement, 1.0),
+        interpolate(&t, &s, until),
+        interpolate(&lab.time, &lab.displacement, until),
+    );
+    println!(
+        "| run | gauge | crest mm (lab) | trough mm (lab) | arrival s (lab) | Pearson | NRMSE | lead s | Pearson at lead | NRMSE at lead |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for (k, col) in enet_grilli_columns(case).iter().enumerate() {
+        match col {
+            Some(c) => {
+                let m = moving_average(&lab.gauges[c - 2], 5);
+                let g = compare_wave(&t, &eta[k], &lab.time, &m, until);
+                println!(
+                    "| {label} | {} | {:+.2} ({:+.2}) | {:+.2} ({:+.2}) | {:.3} ({:.3}) | {:.3} | {:.3} | {:+.3} | {:.3} | {:.3} |",
+                    k + 1,
+                    1e3 * g.crest[0],
+                    1e3 * g.crest[1],
+                    1e3 * g.trough[0],
+                    1e3 * g.trough[1],
+                    g.arrival[0],
+                    g.arrival[1],
+                    g.pearson,
+                    g.nrmse,
+                    g.lead,
+                    g.pearson_at_lead,
+                    g.nrmse_at_lead
+                );
+            }
+            None => {
+                let v = eta[k].iter().zip(&t).filter(|(_, x)| **x <= until);
+                let (hi, lo) = v.fold((f64::NEG_INFINITY, f64::INFINITY), |a, (e, _)| {
+                    (a.0.max(*e), a.1.min(*e))
+                });
+                println!(
+                    "| {label} | {} | {:+.2} (–) | {:+.2} (–) | – | – | – | – | – | – |",
+                    k + 1,
+                    1e3 * hi,
+                    1e3 * lo
+                );
+            }
+        }
+    }
+    Ok(())
+}
