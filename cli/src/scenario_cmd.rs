@@ -198,9 +198,14 @@ fn summary<T: Real, const D: usize>(scene: &Scene) -> Result<String, String> {
     let body_particles: usize = sim.bodies.iter().map(|b| b.len()).sum();
     for b in &sim.bodies {
         s += &format!(
-            "  {:<12} {:>10}  (rigid body: mass {:.4} kg{}, volume {:.4e} m{}, centre {:?} m)\n",
+            "  {:<12} {:>10}  (rigid body{}: mass {:.4} kg{}, volume {:.4e} m{}, centre {:?} m)\n",
             b.name,
             b.len(),
+            if b.keel > 0 {
+                format!(", {} of them its keel", b.keel)
+            } else {
+                String::new()
+            },
             b.mass,
             if D == 2 { "/m" } else { "" },
             b.volume,
