@@ -88,7 +88,8 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
                 scene.walls.iter().any(|w| wall_distance(w, &p) < 0.0)
             },
         );
-        if body.is_empty() || body.volume <= 0.0 {
+        // A shape too small for the lattice has no shell particles (a keel alone is no body).
+        if body.len() == body.keel || body.volume <= 0.0 {
             return Err(BuildError::EmptyBody(spec.name.clone()));
         }
         wall_pos.extend(parts.iter().map(|p| Vector::<f64, D>::from_fn(|d, _| p[d])));

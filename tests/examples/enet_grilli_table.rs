@@ -16,7 +16,11 @@ fn main() -> Result<(), String> {
     let [_, csv, case, label] = args.as_slice() else {
         return Err("usage: enet_grilli_table GAUGES_CSV 120|189 LABEL".into());
     };
-    let case: u32 = case.parse().map_err(|e| format!("case {case}: {e}"))?;
+    let case: u32 = match case.as_str() {
+        "120" => 120,
+        "189" => 189,
+        _ => return Err(format!("case {case}: 120 or 189 (the bundled records)")),
+    };
     let text = std::fs::read_to_string(csv).map_err(|e| format!("{csv}: {e}"))?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().ok_or("empty file")?.split(',').collect();
@@ -36,6 +40,14 @@ fn main() -> Result<(), String> {
             .map(|x| x.trim().parse::<f64>())
             .collect::<Result<_, _>>()
             .map_err(|e| format!("line {}: {e}", n + 2))?;
+        if v.len() != header.len() {
+            return Err(format!(
+                "line {}: {} fields, the header has {}",
+                n + 2,
+                v.len(),
+                header.len()
+            ));
+        }
         t.push(v[0]);
         for (k, &c) in surface.iter().enumerate() {
             eta[k].push(v[c]);
