@@ -8,7 +8,7 @@
 //! columns are found by their headers ("slide displacement", "surface at"), in file order.
 
 use slidewave_tests::{
-    compare_wave, enet_grilli_columns, enet_grilli_record, interpolate, moving_average,
+    WAVE_TABLE_HEADER, compare_gauges, enet_grilli_record, interpolate, unrecorded_row,
 };
 
 fn main() -> Result<(), String> {
@@ -32,7 +32,7 @@ fn main() -> Result<(), String> {
         return Err(format!("{} surface columns, 4 expected", surface.len()));
     }
     let mut t = Vec::new();
-    let mut eta: [Vec<f64>; 4] = Default::default();
+    let mut eta: Vec<Vec<f64>> = vec![Vec::new(); 4];
     let mut s = Vec::new();
     for (n, l) in lines.enumerate() {
         let v: Vec<f64> = l
@@ -65,43 +65,14 @@ fn main() -> Result<(), String> {
         interpolate(&t, &s, until),
         interpolate(&lab.time, &lab.displacement, until),
     );
-    println!(
-        "| run | gauge | crest mm (lab) | trough mm (lab) | arrival s (lab) | Pearson | NRMSE | lead s | Pearson at lead | NRMSE at lead |"
-    );
-    println!("|---|---|---|---|---|---|---|---|---|---|");
-    for (k, col) in enet_grilli_columns(case).iter().enumerate() {
-        match col {
-            Some(c) => {
-                let m = moving_average(&lab.gauges[c - 2], 5);
-                let g = compare_wave(&t, &eta[k], &lab.time, &m, until);
-                println!(
-                    "| {label} | {} | {:+.2} ({:+.2}) | {:+.2} ({:+.2}) | {:.3} ({:.3}) | {:.3} | {:.3} | {:+.3} | {:.3} | {:.3} |",
-                    k + 1,
-                    1e3 * g.crest[0],
-                    1e3 * g.crest[1],
-                    1e3 * g.trough[0],
-                    1e3 * g.trough[1],
-                    g.arrival[0],
-                    g.arrival[1],
-                    g.pearson,
-                    g.nrmse,
-                    g.lead,
-                    g.pearson_at_lead,
-                    g.nrmse_at_lead
-                );
-            }
-            None => {
-                let v = eta[k].iter().zip(&t).filter(|(_, x)| **x <= until);
-                let (hi, lo) = v.fold((f64::NEG_INFINITY, f64::INFINITY), |a, (e, _)| {
-                    (a.0.max(*e), a.1.min(*e))
-                });
-                println!(
-                    "| {label} | {} | {:+.2} (–) | {:+.2} (–) | – | – | – | – | – | – |",
-                    k + 1,
-                    1e3 * hi,
-                    1e3 * lo
-                );
-            }
+    println!("{WAVE_TABLE_HEADER}");
+    for (k, g) in compare_gauges(case, &lab, &t, &eta, until)
+        .iter()
+        .enumerate()
+    {
+        match g {
+            Some(g) => println!("{}", g.table_row(label, k + 1)),
+            None => println!("{}", unrecorded_row(label, k + 1, &t, &eta[k], until)),
         }
     }
     Ok(())

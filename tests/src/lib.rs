@@ -127,6 +127,49 @@ pub fn enet_grilli_columns(case: u32) -> [Option<usize>; 4] {
     }
 }
 
+/// Compares each simulated surface series `eta[k]` (sampled at `times`, s) with its record
+/// column ([`enet_grilli_columns`]), smoothed over 5 samples ([`moving_average`]), by
+/// [`compare_wave`] up to `until` (s). `None` where gauge k has no record.
+pub fn compare_gauges(
+    case: u32,
+    lab: &LabRecord,
+    times: &[f64],
+    eta: &[Vec<f64>],
+    until: f64,
+) -> Vec<Option<WaveComparison>> {
+    enet_grilli_columns(case)
+        .iter()
+        .zip(eta)
+        .map(|(col, e)| {
+            col.map(|c| {
+                let measured = moving_average(&lab.gauges[c - 2], 5);
+                compare_wave(times, e, &lab.time, &measured, until)
+            })
+        })
+        .collect()
+}
+
+/// Header of the markdown table that [`WaveComparison::table_row`] and [`unrecorded_row`]
+/// fill: amplitudes in mm, times in s, the lab's figure in brackets.
+pub const WAVE_TABLE_HEADER: &str = "| run | gauge | crest mm (lab) | trough mm (lab) | arrival s (lab) | Pearson | NRMSE | lead s | Pearson at lead | NRMSE at lead |\n|---|---|---|---|---|---|---|---|---|---|";
+
+/// A table row for a gauge with no record: the simulated crest and trough (mm) up to
+/// `until` (s) of the series (ts, ys), dashes elsewhere.
+pub fn unrecorded_row(label: &str, gauge: usize, ts: &[f64], ys: &[f64], until: f64) -> String {
+    let (hi, lo) = ys
+        .iter()
+        .zip(ts)
+        .filter(|(_, t)| **t <= until + 1e-9)
+        .fold((f64::NEG_INFINITY, f64::INFINITY), |a, (e, _)| {
+            (a.0.max(*e), a.1.min(*e))
+        });
+    format!(
+        "| {label} | {gauge} | {:+.2} (–) | {:+.2} (–) | – | – | – | – | – | – |",
+        1e3 * hi,
+        1e3 * lo
+    )
+}
+
 /// Centred moving average over `n` samples (n odd), shorter at the ends: the raw gauge
 /// records carry sample-to-sample noise of a few tenths of a millimetre.
 pub fn moving_average(x: &[f64], n: usize) -> Vec<f64> {
@@ -176,6 +219,26 @@ pub struct WaveComparison {
     pub pearson_at_lead: f64,
     /// RMS difference, as `nrmse`, with the simulated series delayed by `lead`.
     pub nrmse_at_lead: f64,
+}
+
+impl WaveComparison {
+    /// One row of the table under [`WAVE_TABLE_HEADER`] for gauge `gauge` of run `label`.
+    pub fn table_row(&self, label: &str, gauge: usize) -> String {
+        format!(
+            "| {label} | {gauge} | {:+.2} ({:+.2}) | {:+.2} ({:+.2}) | {:.3} ({:.3}) | {:.3} | {:.3} | {:+.3} | {:.3} | {:.3} |",
+            1e3 * self.crest[0],
+            1e3 * self.crest[1],
+            1e3 * self.trough[0],
+            1e3 * self.trough[1],
+            self.arrival[0],
+            self.arrival[1],
+            self.pearson,
+            self.nrmse,
+            self.lead,
+            self.pearson_at_lead,
+            self.nrmse_at_lead
+        )
+    }
 }
 
 /// Largest time shift (s) [`compare_wave`] tries when it looks for the simulated series' lead.

@@ -29,8 +29,8 @@ use slidewave_core::gauges::surface_elevation;
 use slidewave_core::{Real, Scene, build};
 use slidewave_dsl::{CompileOptions, compile};
 use slidewave_tests::{
-    WaveComparison, advance, compare_wave, enet_grilli_columns, enet_grilli_record, interpolate,
-    moving_average, scenarios_dir,
+    WAVE_TABLE_HEADER, WaveComparison, advance, compare_gauges, enet_grilli_record, interpolate,
+    scenarios_dir, unrecorded_row,
 };
 
 const LAW_LINE: &str =
@@ -101,17 +101,7 @@ fn run_case<T: Real>(case: u32, free: bool, spacing: Option<f64>, until: f64) ->
         disp.push(sim.bodies[0].displacement);
     }
     let lab = enet_grilli_record(&format!("enet_grilli_2007_d{case}mm__nhwave.dat"));
-    let cols = enet_grilli_columns(case);
-    let gauges: Vec<Option<WaveComparison>> = cols
-        .iter()
-        .enumerate()
-        .map(|(k, col)| {
-            col.map(|c| {
-                let measured = moving_average(&lab.gauges[c - 2], 5);
-                compare_wave(&times, &eta[k], &lab.time, &measured, until)
-            })
-        })
-        .collect();
+    let gauges = compare_gauges(case, &lab, &times, &eta, until);
     let displacement_gap = lab
         .time
         .iter()
@@ -147,42 +137,18 @@ fn run_case<T: Real>(case: u32, free: bool, spacing: Option<f64>, until: f64) ->
         o.at_2s[1],
         o.displacement_gap
     );
+    // One markdown row per gauge, as the enet_grilli_table example prints a CLI run's.
+    let label = format!(
+        "d{case} {} {} {} m",
+        if free { "free" } else { "law" },
+        T::NAME,
+        scene.spacing
+    );
+    println!("{WAVE_TABLE_HEADER}");
     for (k, g) in o.gauges.iter().enumerate() {
-        let (x, y) = (spots[k][0], spots[k][1]);
-        let peak = |v: &[f64]| {
-            v.iter()
-                .copied()
-                .fold([f64::NEG_INFINITY, f64::INFINITY], |a, e| {
-                    [a[0].max(e), a[1].min(e)]
-                })
-        };
-        match (g, cols[k]) {
-            (Some(g), Some(c)) => println!(
-                "  gauge {} ({x:.3}, {y}) vs column {c}: crest {:+.2} mm (lab {:+.2}), trough {:+.2} mm (lab {:+.2}), \
-                 arrival {:.3} s (lab {:.3}), Pearson {:.3}, NRMSE {:.3}; leads by {:+.3} s, delayed by that: \
-                 Pearson {:.3}, NRMSE {:.3}",
-                k + 1,
-                1e3 * g.crest[0],
-                1e3 * g.crest[1],
-                1e3 * g.trough[0],
-                1e3 * g.trough[1],
-                g.arrival[0],
-                g.arrival[1],
-                g.pearson,
-                g.nrmse,
-                g.lead,
-                g.pearson_at_lead,
-                g.nrmse_at_lead
-            ),
-            _ => {
-                let [hi, lo] = peak(&eta[k]);
-                println!(
-                    "  gauge {} ({x:.3}, {y}): no record; crest {:+.2} mm, trough {:+.2} mm",
-                    k + 1,
-                    1e3 * hi,
-                    1e3 * lo
-                )
-            }
+        match g {
+            Some(g) => println!("{}", g.table_row(&label, k + 1)),
+            None => println!("{}", unrecorded_row(&label, k + 1, &times, &eta[k], until)),
         }
     }
     o
