@@ -18,10 +18,10 @@
 //! stay within bounds set from the fine 0.02 m run (`D120_COARSE`), and the fine run within
 //! its own figures. The free run and d189 do not yet meet the agreement asked of a validated
 //! case (Pearson >= 0.8 and NRMSE <= 0.25 at every gauge with a record); their reasons give
-//! the gaps measured before the slide had its keel.
+//! the gaps measured with the slide's keel.
 //! Each comparison also prints the simulated series' lead on the record (negative: it lags)
 //! and the Pearson and NRMSE with that lead taken out (`compare_wave`). The d120 law runs lag
-//! by 0.06 to 0.13 s.
+//! by 0.06 to 0.13 s, the d189 law run by 0.07 to 0.14 s and the d120 free run by 0.05 to 0.09 s.
 //! `cargo test --release -p slidewave-tests --test enet_grilli -- --ignored --nocapture` runs
 //! them.
 
@@ -292,7 +292,7 @@ fn d120_law_coarse_f32() {
 }
 
 #[test]
-#[ignore = "does not match yet (d120 free, 0.03 m, measured before the keel: slide at 1.34 m by 2 s, lab 1.88; gauge 1 Pearson 0.80 NRMSE 0.43, gauge 2 Pearson 0.79)"]
+#[ignore = "does not match yet (d120 free, 0.03 m, with the keel: slide at 1.41 m by 2 s, lab 1.88, its speed levels off at 0.85 m/s from 0.9 s; gauge 1 Pearson 0.80 NRMSE 0.45)"]
 fn d120_free_coarse_f64() {
     let o = run_case::<f64>(120, true, None, 2.0);
     // Within the law's own gap to the records (tests/slide_law.rs: 7%).
@@ -305,7 +305,7 @@ fn d120_free_coarse_f64() {
 }
 
 #[test]
-#[ignore = "does not match yet (d189, law, 0.03 m, measured before the keel: Pearson 0.80, 0.80, 0.66, 0.65; NRMSE 0.44, 0.28, 0.21, 0.25)"]
+#[ignore = "does not match yet (d189, law, 0.03 m, with the keel: Pearson 0.914, 0.838, 0.709, 0.687; NRMSE 0.345, 0.248, 0.193, 0.238; every gauge lags by 0.07 to 0.14 s)"]
 fn d189_law_coarse_f64() {
     agrees(&run_case::<f64>(189, false, None, 2.0));
 }
