@@ -21,7 +21,8 @@
 //! the gaps measured with the slide's keel.
 //! Each comparison also prints the simulated series' lead on the record (negative: it lags)
 //! and the Pearson and NRMSE with that lead taken out (`compare_wave`). The d120 law runs lag
-//! by 0.06 to 0.13 s, the d189 law run by 0.07 to 0.14 s and the d120 free run by 0.05 to 0.09 s.
+//! by 0.06 to 0.13 s, the d189 law run by 0.07 to 0.14 s and the d120 free run by 0.05 to
+//! 0.09 s.
 //! `cargo test --release -p slidewave-tests --test enet_grilli -- --ignored --nocapture` runs
 //! them.
 
@@ -271,7 +272,8 @@ const D120_COARSE: Bounds = [
 
 /// The fine run's own figures (table above) loosened by 0.02: the reference that the coarse
 /// bounds rest on (`d120_law_fine_f64`). Pearson >= 0.8 holds at every gauge. NRMSE <= 0.25
-/// holds at gauges 2 and 4, not at gauge 1 (0.298).
+/// holds at gauges 2 and 4, not at gauge 1 (0.298). The fine f32 run (`d120_law_fine_f32`)
+/// gives Pearson 0.893 / 0.889 / 0.858 and NRMSE 0.296 / 0.144 / 0.233, within 0.002 of f64.
 const D120_FINE: Bounds = [
     Some((0.87, 0.32)),
     Some((0.86, 0.17)),
@@ -314,4 +316,10 @@ fn d189_law_coarse_f64() {
 #[ignore = "2 s at 0.02 m (263,642 particles): about 2 h on two cores; the reference for D120_COARSE"]
 fn d120_law_fine_f64() {
     within(&run_case::<f64>(120, false, Some(0.02), 2.0), &D120_FINE);
+}
+
+#[test]
+#[ignore = "2 s at 0.02 m in f32 (263,642 particles): about 2 h 20 min on two cores (issue 5 note)"]
+fn d120_law_fine_f32() {
+    within(&run_case::<f32>(120, false, Some(0.02), 2.0), &D120_FINE);
 }
