@@ -4,7 +4,7 @@
 # the right wall, where sensor P1 records the pressure. Records: T* = t sqrt(g/H),
 # P* = p / (rho g H); at P1 the first peak is 0.69 rho g H at T* = 2.7, then a plateau of
 # about 0.54 until the overturning wave falls back at T* = 5.8.
-# Where P1 is: TrixiParticles places it from Buchner's drawing with its centre about 0.16 m
+# Where P1 is: TrixiParticles places it from Buchner's drawing with its top edge 0.16 m
 # above the floor; Adami et al. (2012) and PySPH at 0.2 H = 0.12 m. Both are gauged here.
 scenario "buchner-2002-dam-break"
 dimension 2
@@ -18,9 +18,9 @@ domain (0, 0) (tank, 2.0 m) walls left right bottom
 material water { newtonian density 1000 kg/m3 viscosity 1.0e-3 Pa.s }
 region water box (0, 0) (2 * H, H)
 
-# The Riemann pressure term halves the pressure noise at the wall (measured here: its
-# standard deviation about the running mean after impact, 0.047 against 0.086 rho g H at
-# 0.01 m).
+# The Riemann scheme, with the wall's Riemann problem along the wall normal, stops the surge
+# at the wall without ringing: the pressure noise after impact (its standard deviation about
+# the running mean) is 0.035 rho g H at 0.01 m, against 0.086 with the classic scheme.
 set scheme riemann
 
 gauge pressure at (tank, 0.16 m)      # P1 (TrixiParticles' position)

@@ -12,7 +12,7 @@ use crate::physics::strain_rate::BinghamParams;
 use crate::plan::ModelPlan;
 use crate::real::{Real, Vector, vector_from};
 use crate::rigid::Body;
-use crate::scene::{Scene, SceneError, Shifting, ViscousSolver, WallModel};
+use crate::scene::{Aabb, Scene, SceneError, Shifting, ViscousSolver, Wall, WallModel};
 use crate::sim::{Params, Simulation};
 use crate::timestep::{DtLimit, DtStats};
 use nalgebra::Vector3;
@@ -152,6 +152,19 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
 
     let wall_rho0 = scene.fluids[0].density;
     let nw = wall_pos.len();
+    let static_walls = bodies.first().map_or(nw, |b| b.first);
+    let normal_solid = solids_for_normals(scene);
+    let normal = wall_pos
+        .iter()
+        .enumerate()
+        .map(|(w, p)| {
+            if w < static_walls {
+                vector_from::<T, D>(wall_normal(&normal_solid, p, scene.spacing).as_slice())
+            } else {
+                Vector::zeros()
+            }
+        })
+        .collect();
     let mut walls = WallParticles::<T, D> {
         pos: wall_pos
             .iter()
@@ -164,6 +177,7 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
         rho: vec![T::of(wall_rho0); nw],
         vol: vec![T::of(cell); nw],
         vel_visc: vec![Vector::zeros(); nw],
+        normal,
     };
     // Keel particles act by the repulsive backstop alone (`rigid::keel_points`): without mass
     // and volume they drop out of every pressure, viscous and continuity sum.
@@ -293,4 +307,124 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
     }
     sim.prime();
     Ok(sim)
+}
+
+/// The solids whose surface gives the wall normals: the domain walls as half-spaces past
+/// their faces (boxes reaching far outside the domain, so that a particle in a wall's outer
+/// layer still takes the normal of the face the fluid sees), then the scene's walls.
+fn solids_for_normals(scene: &Scene) -> Vec<Wall> {
+    let extent: f64 = scene
+        .domain
+        .min
+        .iter()
+        .zip(&scene.domain.max)
+        .map(|(lo, hi)| hi - lo)
+        .sum();
+    let far = 10.0 * extent + 1.0;
+    let mut out: Vec<Wall> = scene
+        .domain_walls
+        .iter()
+        .filter(|w| w.axis < scene.domain.min.len())
+        .map(|w| {
+            let mut lo: Vec<f64> = scene.domain.min.iter().map(|v| v - far).collect();
+            let mut hi: Vec<f64> = scene.domain.max.iter().map(|v| v + far).collect();
+            if w.upper {
+                lo[w.axis] = scene.domain.max[w.axis];
+            } else {
+                hi[w.axis] = scene.domain.min[w.axis];
+            }
+            Wall::Box(Aabb::new(&lo, &hi))
+        })
+        .collect();
+    out.extend(scene.walls.iter().cloned());
+    out
+}
+
+/// Unit normal of the solid at wall particle `p`, pointing into the fluid side: the central
+/// difference gradient (step dp / 100) of the union's signed distance, the smallest over
+/// the walls (negative inside). Zero where the gradient vanishes. A particle deeper than half
+/// a scene wall's thickness takes the far face's normal; the walls the language and the
+/// cases build are at least the kernel's reach thick, so the particles the fluid sees take
+/// the near face's.
+fn wall_normal<const D: usize>(solid: &[Wall], p: &Vector<f64, D>, dp: f64) -> Vector<f64, D> {
+    let sd = |q: &Vector<f64, D>| {
+        solid
+            .iter()
+            .map(|w| wall_distance(w, q))
+            .fold(f64::INFINITY, f64::min)
+    };
+    let e = 0.01 * dp;
+    let g = Vector::<f64, D>::from_fn(|d, _| {
+        let mut hi = *p;
+        let mut lo = *p;
+        hi[d] += e;
+        lo[d] -= e;
+        (sd(&hi) - sd(&lo)) / (2.0 * e)
+    });
+    let n = g.norm();
+    if n.is_finite() && n > 1e-6 {
+        g / n
+    } else {
+        Vector::zeros()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cases::hydrostatic_tank;
+    use crate::scene::DomainWall;
+
+    /// Every layer of a domain wall, the outer ones too, takes the normal of the face the
+    /// water sees; a corner particle takes one of the two.
+    #[test]
+    fn domain_wall_particles_point_into_the_tank() {
+        let mut scene = hydrostatic_tank(2, 0.05, 1.0, 0.5, 0.1);
+        scene.walls.clear();
+        scene.domain_walls = vec![
+            DomainWall {
+                axis: 0,
+                upper: false,
+            },
+            DomainWall {
+                axis: 0,
+                upper: true,
+            },
+            DomainWall {
+                axis: 1,
+                upper: false,
+            },
+        ];
+        let sim = build::<f64, 2>(&scene).expect("builds");
+        let (w, h) = (scene.domain.max[0], scene.domain.max[1]);
+        let mut seen = [0usize; 3];
+        for (p, n) in sim.walls.pos.iter().zip(&sim.walls.normal) {
+            let want = match (p[0] < 0.0, p[0] > w, p[1] < 0.0) {
+                (true, false, false) => [1.0, 0.0],
+                (false, true, false) => [-1.0, 0.0],
+                (false, false, true) => [0.0, 1.0],
+                // Corners: either face's normal.
+                _ => {
+                    assert!(
+                        (n.norm() - 1.0).abs() < 1e-9 && n[1] >= 0.0,
+                        "corner {p:?}: {n:?}"
+                    );
+                    continue;
+                }
+            };
+            assert!(p[1] <= h + 1.0, "{p:?}");
+            assert!(
+                (n[0] - want[0]).abs() < 1e-9 && (n[1] - want[1]).abs() < 1e-9,
+                "{p:?}: {n:?}"
+            );
+            seen[if want[1] > 0.0 {
+                2
+            } else if want[0] > 0.0 {
+                0
+            } else {
+                1
+            }] += 1;
+        }
+        assert!(seen.iter().all(|&c| c > 0), "{seen:?}");
+    }
 }

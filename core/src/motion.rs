@@ -121,7 +121,7 @@ mod tests {
     }
 
     #[test]
-    fn block_closed_forms_match_analytical_md() {
+    fn block_closed_forms_match_heinrich_values() {
         // Heinrich (1992) orientation values: gamma = 2, 45 degrees, frictionless:
         // a0 = 3.47 m/s2 with Cm = 0 and 2.31 m/s2 with Cm = 1.
         let th = 45f64.to_radians();

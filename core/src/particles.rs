@@ -119,6 +119,10 @@ pub struct WallParticles<T: Real, const D: usize> {
     pub vol: Vec<T>,
     /// Velocity that the viscous term sees: 2 v_wall - v_fluid (dummy), else v_wall (m/s).
     pub vel_visc: Vec<Vector<T, D>>,
+    /// Unit normal of the nearest wall surface, pointing out of the solid into the fluid side:
+    /// the gradient of the walls' signed distance at the particle. Zero for body particles
+    /// (their pair terms take no normal).
+    pub normal: Vec<Vector<T, D>>,
 }
 
 impl<T: Real, const D: usize> WallParticles<T, D> {

@@ -383,7 +383,7 @@ pub struct DomainWall {
 /// How walls act on the fluid.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum WallModel {
-    /// Seed eq. 11: Lennard-Jones repulsion (Monaghan 1994) along the normal, plus no-slip
+    /// Lennard-Jones repulsion (Monaghan 1994) along the normal, plus no-slip
     /// through the viscous sum with the wall's velocity. Walls are not in the density and
     /// pressure sums.
     Repulsive,
@@ -432,8 +432,9 @@ pub enum PressureScheme {
     #[default]
     Classic,
     /// The low-dissipation Riemann solver of Zhang, Hu & Adams (2017) in the pressure term
-    /// (fluid-fluid and fluid-wall pairs) and its pressure diffusion in the continuity
-    /// equation, in place of the artificial viscosity and delta-SPH.
+    /// (fluid-fluid pairs, and fluid-wall pairs along the wall normal at static walls) and
+    /// its pressure diffusion in the continuity equation, in place of the artificial
+    /// viscosity and delta-SPH.
     Riemann,
 }
 

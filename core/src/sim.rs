@@ -717,5 +717,6 @@ fn wall_view<T: Real, const D: usize>(w: &WallParticles<T, D>) -> WallView<'_, T
         pres: &w.pres,
         rho: &w.rho,
         vel_visc: &w.vel_visc,
+        normal: &w.normal,
     }
 }

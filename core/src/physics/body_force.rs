@@ -41,6 +41,8 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize, const LAMINAR: bool, const DUM
         eps2: c.eps2,
         strength: c.repulsion,
         r0: c.r0,
+        // Body particles have no normal: the fluid feels the plain wall term from them.
+        riemann_c0: None,
     };
     out.par_iter_mut()
         .zip(range.into_par_iter())
@@ -61,6 +63,10 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize, const LAMINAR: bool, const DUM
                     r: -r_wa,
                     r2,
                     v_visc: fluid.vel[a] - walls.vel_visc[w],
+                    rho_a: fluid.rho[a],
+                    rho_w: walls.rho[w],
+                    approach: T::zero(),
+                    has_normal: false,
                 };
                 pair::wall_contact(&mut acc, &contact, &pair);
                 force -= acc * fluid.mass[a];

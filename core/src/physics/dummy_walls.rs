@@ -43,6 +43,7 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize>(
         vol,
         mass,
         vel_visc,
+        ..
     } = walls;
     let (pos, vel, acc, mass) = (&*pos, &*vel, &*acc, &*mass);
     pres.par_iter_mut()

@@ -52,6 +52,8 @@ pub struct WallView<'a, T: Real, const D: usize> {
     pub rho: &'a [T],
     /// Velocities for the viscous term.
     pub vel_visc: &'a [Vector<T, D>],
+    /// Unit wall normals into the fluid (zero for body particles).
+    pub normal: &'a [Vector<T, D>],
 }
 
 /// Minimum number of particles per rayon task: large enough to amortise scheduling.

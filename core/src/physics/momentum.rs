@@ -81,6 +81,7 @@ pub fn run<
         eps2: c.eps2,
         strength: c.repulsion,
         r0: c.r0,
+        riemann_c0: (SCHEME == RIEMANN).then_some(c.c0),
     };
     out.par_iter_mut()
         .enumerate()
@@ -160,6 +161,10 @@ pub fn run<
                     r,
                     r2,
                     v_visc: va - walls.vel_visc[w],
+                    rho_a,
+                    rho_w: walls.rho[w],
+                    approach: (walls.vel[w] - va).dot(&walls.normal[w]),
+                    has_normal: walls.normal[w].norm_squared() > T::zero(),
                 };
                 pair::wall_contact(&mut acc, &contact, &pair);
             });

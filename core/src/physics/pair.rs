@@ -150,6 +150,14 @@ pub struct WallPair<T: Real, const D: usize> {
     pub r2: T,
     /// v_a - v_w,visc (the no-slip velocity of the wall particle).
     pub v_visc: Vector<T, D>,
+    /// rho_a.
+    pub rho_a: T,
+    /// rho_w, the wall particle's density.
+    pub rho_w: T,
+    /// The speed of a into the wall along its normal, -(v_a - v_w) . n_w (Riemann walls).
+    pub approach: T,
+    /// Whether the wall particle has a normal (static walls; not body particles).
+    pub has_normal: bool,
 }
 
 /// Which contact terms act, and their constants.
@@ -165,17 +173,24 @@ pub struct ContactTerms<T: Real> {
     pub strength: T,
     /// Repulsion range r0.
     pub r0: T,
+    /// The Riemann wall pressure, with this sound speed c0 (None: the plain wall pressure).
+    pub riemann_c0: Option<T>,
 }
 
 /// Every fluid-wall (contact) term of the momentum pass added to `acc`, the acceleration of
 /// fluid particle a from wall particle w, in this order: the dummy-wall pressure (when
 /// `dummy` and p_w >= 0), the no-slip laminar viscosity with mu_a + mu_a and the wall's
 /// viscous velocity (when `laminar`), and the repulsion. The momentum pass and the body-force
-/// pass (its reaction) share it, so a body feels exactly what the fluid does. The Riemann
-/// scheme leaves the wall terms as they are: the Riemann problem across a wall needs the
-/// wall's normal (Zhang, Hu & Adams 2017 mirror the normal velocity); taken along the pair
-/// direction instead, fluid flowing along a floor "approached" the wall particles ahead of it
-/// and was braked (a dam-break surge reached the far wall 30% later).
+/// pass (its reaction) share it, so a body feels exactly what the fluid does.
+///
+/// With `riemann_c0` (the Riemann scheme) a wall particle with a normal n_w takes the wall
+/// Riemann problem of Zhang, Hu & Adams (2017, section 3.3): the wall's state mirrors the
+/// fluid's normal velocity, U_L - U_R = 2 (v_w - v_a) . n_w, and the pressure term uses
+/// 2 P* from [`riemann_pressure`]. It dissipates only the approach along the wall's normal, so
+/// fluid running along a floor is not braked (taken along the pair direction instead, a
+/// dam-break surge reached the far wall 30% later), and a surge that hits a wall is stopped
+/// by pressure before the repulsive backstop acts, which otherwise throws the first
+/// particles back and rings the wall pressure. Body particles have no normal: plain term.
 #[inline(always)]
 pub fn wall_contact<T: Real, const D: usize>(
     acc: &mut Vector<T, D>,
@@ -185,7 +200,14 @@ pub fn wall_contact<T: Real, const D: usize>(
     // A wall particle with negative pressure stands above the water (dummy_walls): no
     // pressure term, as from the air there.
     if c.dummy && w.p_w >= T::zero() {
-        *acc += pressure(w.vol_w, w.p_a, w.p_w, w.inv_rho_a, w.f, &w.r);
+        match c.riemann_c0 {
+            Some(c0) if w.has_normal => {
+                let p_star =
+                    riemann_pressure(w.p_a, w.p_w, w.rho_a, w.rho_w, c0, w.approach + w.approach);
+                *acc += pressure(w.vol_w, p_star, p_star, w.inv_rho_a, w.f, &w.r);
+            }
+            _ => *acc += pressure(w.vol_w, w.p_a, w.p_w, w.inv_rho_a, w.f, &w.r),
+        }
     }
     if c.laminar {
         let inv_r2e = T::one() / (w.r2 + c.eps2);
@@ -272,6 +294,64 @@ mod tests {
         // A pressure excess at a lowers a's density (F < 0).
         let d = riemann_diffusion(rho, rho, p_a + 100.0, p_b, 30.0, &g, &r, 0.02, -1.0, 1.0);
         assert!(d < 0.0);
+    }
+
+    /// A fluid particle 0.8 dp above a floor particle (pair vector up), with pressures 1000
+    /// and 1200 Pa: the Riemann wall term equals the plain one for flow along the floor and
+    /// away from it, and pushes harder when the particle moves into the floor.
+    fn wall_pair(approach: f64) -> WallPair<f64, 2> {
+        WallPair {
+            vol_w: 4e-4,
+            p_a: 1000.0,
+            p_w: 1200.0,
+            inv_rho_a: 1e-3,
+            mu_a: 0.0,
+            f: -50.0,
+            r: Vector2::new(0.0, 0.016),
+            r2: 0.016f64 * 0.016,
+            v_visc: Vector2::zeros(),
+            rho_a: 1000.0,
+            rho_w: 1000.0,
+            approach,
+            has_normal: true,
+        }
+    }
+
+    #[test]
+    fn the_riemann_wall_dissipates_only_the_approach_along_the_normal() {
+        let terms = |riemann: bool| ContactTerms {
+            dummy: true,
+            laminar: false,
+            eps2: 0.0,
+            strength: 0.0,
+            r0: 0.0,
+            riemann_c0: riemann.then_some(30.0),
+        };
+        let acc = |riemann: bool, w: &WallPair<f64, 2>| {
+            let mut a = Vector2::zeros();
+            wall_contact(&mut a, &terms(riemann), w);
+            a
+        };
+        // Along the floor (no normal speed) and away from it: the plain term.
+        for approach in [0.0, -2.0] {
+            let w = wall_pair(approach);
+            assert!((acc(true, &w) - acc(false, &w)).norm() < 1e-12);
+        }
+        // Into the floor at 1 m/s: U_L - U_R = 2 m/s, beta = 0.2, P* = 1100 + 1000 * 30 *
+        // 0.2 * 2 / 2 = 7100 Pa against the mean 1100 Pa.
+        let w = wall_pair(1.0);
+        let (plain, riemann) = (acc(false, &w)[1], acc(true, &w)[1]);
+        assert!(plain > 0.0, "the wall pushes up: {plain}");
+        assert!(
+            (riemann / plain - 7100.0 / 1100.0).abs() < 1e-9,
+            "{riemann} {plain}"
+        );
+        // A body particle (no normal) keeps the plain term.
+        let w = WallPair {
+            has_normal: false,
+            ..wall_pair(1.0)
+        };
+        assert!((acc(true, &w) - acc(false, &w)).norm() < 1e-12);
     }
 
     #[test]
