@@ -1,39 +1,45 @@
 //! Impact pressure: the dam break of Buchner (2002), `scenarios/buchner-2002-dam-break.sw`
-//! (Riemann pressure scheme), against the pressure records of sensor P1 on the downstream
-//! wall. The simulated signal is the raw pressure gauge, unfiltered, sampled every 0.5 ms:
-//! the Shepard interpolation of the fluid's pressure at the sensor's centre on the wall.
+//! (Riemann pressure scheme, with the wall Riemann problem along the wall normals), against
+//! the pressure records of the downstream wall's sensors P1 and P2. The simulated signal is
+//! the raw pressure gauge, unfiltered, sampled every 0.5 ms: the Shepard interpolation of the
+//! fluid's pressure at the sensor's centre on the wall.
 //!
-//! Where P1 is differs between the two digitisations of the record: PySPH's file goes with
-//! a sensor at 0.2 H = 0.12 m (after Adami, Hu & Adams 2012), TrixiParticles' with one at
-//! 0.16 m (from Buchner's drawing). Each gauge is compared with its own record.
+//! Where P1 is differs between the two digitisations of its record: PySPH's file goes with a
+//! sensor at 0.2 H = 0.12 m (after Adami, Hu & Adams 2012), TrixiParticles' with one whose top
+//! edge is 0.16 m above the floor (from Buchner's drawing). Both records are of the same
+//! sensor (their first peaks are 0.691 and 0.687, their plateaus both 0.540); each gauge
+//! is compared with its own record. P2 is TrixiParticles' sensor at 0.584 m.
 //!
 //! Figures (T* = t sqrt(g / H), P* = p / (rho g H)):
-//! - the first peak, the largest P* over 2.3 <= T* <= 3.2 (records: 0.691 and 0.687);
-//! - the mean P* over the phase after impact, 3.2 <= T* <= 5.2, before the overturning wave
-//!   falls back (records, time-weighted over their points: 0.554 and 0.538);
+//! - P1: the first peak, the largest P* over 2.3 <= T* <= 3.2 (records: 0.691 and 0.687),
+//!   and the mean P* over the phase after impact, 3.2 <= T* <= 5.2, before the overturning
+//!   wave falls back (records, time-weighted over their points: 0.540 and 0.540);
+//! - P2: the peak over 4.0 <= T* <= 6.2 and the mean over 4.8 <= T* <= 5.8, while the
+//!   run-up covers it (record: 0.24 and about 0.19);
 //! - the noise: the RMS of the signal about its running mean over +-30 ms (121 samples),
-//!   over 3 <= T* <= 5.5.
+//!   over 3 <= T* <= 5.5, and the largest change between two samples there.
 //!
-//! Measured (P1 first peak, ratio to the record; mean after impact, against the record;
-//! noise, in rho g H):
+//! Measured with the wall Riemann problem (P1 first peak as a ratio to its record, mean after
+//! impact against the record; noise in rho g H):
 //!
-//! | spacing | scheme | precision | 0.12 m peak | 0.12 m mean | 0.16 m peak | 0.16 m mean | noise 0.12 / 0.16 m |
-//! |---|---|---|---|---|---|---|---|
-//! | 0.02 m | riemann | f64 | 1.20 (1.73x) | 0.546 (+1.2%) | 0.58 (0.85x) | 0.358 (-33.7%) | 0.114 / 0.077 |
-//! | 0.02 m | riemann | f32 | 1.46 (2.11x) | 0.534 (-1.0%) | 1.57 (2.29x) | 0.357 (-33.9%) | 0.118 / 0.072 |
-//! | 0.01 m | riemann | f64 | 1.49 (2.16x) | 0.550 (+1.8%) | 1.01 (1.47x) | 0.362 (-33.1%) | 0.067 / 0.047 |
-//! | 0.01 m | riemann | f32 | 0.59 (0.86x) | 0.549 (+1.7%) | 0.60 (0.87x) | 0.362 (-32.9%) | 0.067 / 0.047 |
-//! | 0.01 m | classic | f64 | 1.68 (2.43x) | 0.560 (+3.7%) | 0.69 (1.01x) | 0.367 (-32.0%) | 0.127 / 0.086 |
+//! | spacing | precision | 0.12 m peak | 0.12 m mean | 0.16 m peak | 0.16 m mean | noise 0.12 / 0.16 m | P2 peak | P2 mean |
+//! |---|---|---|---|---|---|---|---|---|
+//! | 0.02 m | f64 | 0.94 (1.36x) | 0.518 (-4.0%) | 0.66 (0.96x) | 0.347 (-35.7%) | 0.065 / 0.043 | 0.33 (1.38x) | 0.235 (+24%) |
+//! | 0.02 m | f32 | 0.90 (1.30x) | 0.520 (-3.7%) | 0.65 (0.95x) | 0.351 (-35.0%) | 0.061 / 0.044 | 0.33 (1.40x) | 0.242 (+27%) |
+//! | 0.01 m | f64 | 0.56 (0.82x) | 0.544 (+0.9%) | 0.23 (0.34x) | 0.360 (-33.3%) | 0.050 / 0.035 | 0.44 (1.87x) | 0.228 (+20%) |
+//! | 0.01 m | f32 | 0.54 (0.79x) | 0.544 (+0.8%) | 0.23 (0.33x) | 0.360 (-33.3%) | 0.048 / 0.031 | 1.86 (7.9x) | 0.232 (+22%) |
 //!
-//! So the plateau at 0.12 m matches its record to 2-4% in every run, and at 0.16 m the
-//! pressure stays a third low: there the simulated surge arrives as a thin sheet that runs up
-//! the wall (a jet at 2.7 m/s with p close to 0 from 0.2 m up at T* = 4), where the
-//! experiment piles up water. The first peak is a spike at the instant of impact whose height
-//! changes by a factor of up to 2.5 between runs that differ only in precision (f32 and f64
-//! at 0.01 m: 0.59 and 1.49 at 0.12 m); it meets the 25% target in one run of four. The
-//! Riemann scheme halves the noise after the impact (0.047 against 0.086 at 0.16 m, 0.01 m).
-//! The ignored tests hold the targets (peak within 25%, mean within 10%) at both
-//! positions; the default suite checks what holds at 0.02 m.
+//! Before the wall Riemann problem (the wall pressure term plain, the repulsive backstop
+//! stopping the surge), the first peak was a spike of the wall's ringing, 0.59 to 1.49 at
+//! 0.12 m between f32 and f64 at 0.01 m, and the noise 0.067 / 0.047. Now the signal at
+//! 0.01 m rises without ringing and f32 and f64 agree to 0.02 rho g H. At 0.12 m both
+//! targets hold at 0.01 m, but the pressure there rises more slowly than in the experiment
+//! (0.17 at T* = 2.7 and 0.46 at 2.9, where the record has 0.66 and 0.67), so the window's
+//! largest value, 0.56, comes late (T* = 3.03) and is not the experiment's impact peak. At
+//! 0.16 m the pressure stays a third low: there the simulated surge
+//! arrives as a thin sheet that runs up the wall, where the experiment piles up water. At P2
+//! the run-up arrives on time (0.16 at T* = 5.0, record 0.13) but stays 20% high, and in f32
+//! at 0.01 m the overturning wave's return hits the gauge at T* = 6.2 with a spike of 1.86.
 
 use slidewave_core::runner::{RunOptions, run};
 use slidewave_core::{Real, build};
@@ -42,20 +48,49 @@ use slidewave_tests::{buchner_record, load_scenario};
 const H: f64 = 0.6;
 const G: f64 = 9.81;
 
-/// P1 as each record places it: (height m, record file).
-const PROBES: [(f64, &str); 2] = [
-    (0.12, "buchner_2002_dambreak2d_P1__pysph.csv"),
-    (0.16, "buchner_2002_dambreak2d_P1__trixiparticles.csv"),
-];
-
-/// T* and P* at the two P1 positions.
-struct Signal {
-    t: Vec<f64>,
-    p: [Vec<f64>; 2],
+/// One sensor as a record places it.
+struct Probe {
+    name: &'static str,
+    /// Height of the gauge on the wall (m).
+    z: f64,
+    file: &'static str,
+    /// T* window of the first peak.
+    peak: (f64, f64),
+    /// T* window of the mean after impact.
+    mean: (f64, f64),
 }
 
-/// Runs the scenario at `spacing` (None: its own) as `slidewave run` does, and reads P1 at
-/// both positions from the gauges.csv it writes (every 0.5 ms, at the first step at or after
+const P1_LOW: Probe = Probe {
+    name: "P1",
+    z: 0.12,
+    file: "buchner_2002_dambreak2d_P1__pysph.csv",
+    peak: (2.3, 3.2),
+    mean: (3.2, 5.2),
+};
+const P1_HIGH: Probe = Probe {
+    name: "P1",
+    z: 0.16,
+    file: "buchner_2002_dambreak2d_P1__trixiparticles.csv",
+    peak: (2.3, 3.2),
+    mean: (3.2, 5.2),
+};
+const P2: Probe = Probe {
+    name: "P2",
+    z: 0.584,
+    file: "buchner_2002_dambreak2d_P2__trixiparticles.csv",
+    peak: (4.0, 6.2),
+    mean: (4.8, 5.8),
+};
+const PROBES: [Probe; 3] = [P1_LOW, P1_HIGH, P2];
+
+/// T* and P* at every probe of `PROBES`.
+struct Signal {
+    t: Vec<f64>,
+    p: [Vec<f64>; 3],
+}
+
+/// Runs the scenario at `spacing` (None: its own) as `slidewave run` does, and reads every
+/// probe from the gauges.csv it writes (every 0.5 ms, at the first step at or after
 /// each sample time).
 fn simulate<T: Real>(spacing: Option<f64>) -> Signal {
     let scene = load_scenario("buchner-2002-dam-break.sw", spacing);
@@ -87,12 +122,12 @@ fn simulate<T: Real>(spacing: Option<f64>) -> Signal {
             .position(|h| *h == name)
             .unwrap_or_else(|| panic!("no column {name} in {header:?}"))
     };
-    let cols = [column(PROBES[0].0), column(PROBES[1].0)];
+    let cols = PROBES.map(|probe| column(probe.z));
     let scale = (G / H).sqrt();
     let rho_g_h = 1000.0 * G * H;
     let mut s = Signal {
         t: Vec::new(),
-        p: [Vec::new(), Vec::new()],
+        p: [Vec::new(), Vec::new(), Vec::new()],
     };
     for row in rows.records() {
         let row = row.expect("a row");
@@ -129,20 +164,20 @@ struct Figures {
     jump: f64,
 }
 
-fn figures(t: &[f64], p: &[f64], record: &[(f64, f64)]) -> Figures {
-    let window = |a: f64, b: f64| {
+fn figures(t: &[f64], p: &[f64], probe: &Probe, record: &[(f64, f64)]) -> Figures {
+    let window = |(a, b): (f64, f64)| {
         t.iter()
             .zip(p)
             .filter(move |(t, _)| **t >= a && **t <= b)
             .map(|(_, p)| *p)
     };
-    let peak = window(2.3, 3.2).fold(f64::NEG_INFINITY, f64::max);
+    let peak = window(probe.peak).fold(f64::NEG_INFINITY, f64::max);
     let lab_peak = record
         .iter()
-        .filter(|(t, _)| *t >= 2.3 && *t <= 3.2)
+        .filter(|(t, _)| *t >= probe.peak.0 && *t <= probe.peak.1)
         .map(|(_, p)| *p)
         .fold(f64::NEG_INFINITY, f64::max);
-    let after: Vec<f64> = window(3.2, 5.2).collect();
+    let after: Vec<f64> = window(probe.mean).collect();
     let mean = after.iter().sum::<f64>() / after.len() as f64;
     let idx: Vec<usize> = (0..t.len())
         .filter(|&i| t[i] >= 3.0 && t[i] <= 5.5)
@@ -163,20 +198,30 @@ fn figures(t: &[f64], p: &[f64], record: &[(f64, f64)]) -> Figures {
         .fold(0.0, f64::max);
     Figures {
         peak: [peak, lab_peak],
-        mean: [mean, record_mean(record, 3.2, 5.2)],
+        mean: [mean, record_mean(record, probe.mean.0, probe.mean.1)],
         noise,
         jump,
     }
 }
 
-/// Both positions' figures, printed; None (skipped) without the records.
-fn compare(label: &str, s: &Signal) -> Option<[Figures; 2]> {
+impl Figures {
+    /// Whether the targets hold: first peak within 25%, mean within 10%.
+    fn meets_targets(&self) -> bool {
+        (self.peak[0] - self.peak[1]).abs() <= 0.25 * self.peak[1]
+            && (self.mean[0] - self.mean[1]).abs() <= 0.10 * self.mean[1]
+    }
+}
+
+/// Every probe's figures, printed; None (skipped) without the records.
+fn compare(label: &str, s: &Signal) -> Option<[Figures; 3]> {
     let mut out = Vec::new();
-    for (i, (z, file)) in PROBES.iter().enumerate() {
-        let record = buchner_record(file)?;
-        let f = figures(&s.t, &s.p[i], &record);
+    for (probe, p) in PROBES.iter().zip(&s.p) {
+        let record = buchner_record(probe.file)?;
+        let f = figures(&s.t, p, probe, &record);
         eprintln!(
-            "{label}, P1 at {z} m: first peak {:.3} (record {:.3}, ratio {:.2}), mean over 3.2 <= T* <= 5.2 {:.3} (record {:.3}, {:+.1}%), noise {:.3}, largest jump {:.3}",
+            "{label}, {} at {} m: first peak {:.3} (record {:.3}, ratio {:.2}), mean after impact {:.3} (record {:.3}, {:+.1}%), noise {:.3}, largest jump {:.3}",
+            probe.name,
+            probe.z,
             f.peak[0],
             f.peak[1],
             f.peak[0] / f.peak[1],
@@ -188,15 +233,16 @@ fn compare(label: &str, s: &Signal) -> Option<[Figures; 2]> {
         );
         out.push(f);
     }
-    let [a, b] = <[Figures; 2]>::try_from(out).ok()?;
-    Some([a, b])
+    <[Figures; 3]>::try_from(out).ok()
 }
 
-/// What the default suite asserts at 0.02 m: the plateau at 0.12 m within 10% of its record,
-/// and after the impact no jump between two samples 0.5 ms apart above 0.5 rho g H at either
-/// position (the signal once jumped by 2 to 4 rho g H).
+/// What the default suite asserts at 0.02 m: P1's plateau at 0.12 m within 10% of its
+/// record, and after the impact at both P1 positions no jump between two samples 0.5 ms apart
+/// above 0.2 rho g H and a noise under 0.1 rho g H (measured: jumps up to 0.07, noise up to
+/// 0.065; before the wall Riemann problem the noise was 0.11 to 0.12 here).
 fn coarse<T: Real>() {
-    let Some([low, high]) = compare(&format!("buchner {} 0.02 m", T::NAME), &simulate::<T>(None))
+    let Some([low, high, _]) =
+        compare(&format!("buchner {} 0.02 m", T::NAME), &simulate::<T>(None))
     else {
         return;
     };
@@ -204,7 +250,9 @@ fn coarse<T: Real>() {
         (low.mean[0] - low.mean[1]).abs() <= 0.10 * low.mean[1],
         "plateau at 0.12 m: {low:?}"
     );
-    assert!(low.jump < 0.5 && high.jump < 0.5, "jumps {low:?} {high:?}");
+    for f in [&low, &high] {
+        assert!(f.jump < 0.2 && f.noise < 0.1, "noise: {f:?}");
+    }
 }
 
 #[test]
@@ -217,35 +265,35 @@ fn buchner_plateau_and_noise_at_0_02_m_f32() {
     coarse::<f32>();
 }
 
-/// The targets at 0.01 m: first peak within 25%, mean after impact within 10%, at
-/// both positions of P1.
-fn targets<T: Real>() {
-    let Some(both) = compare(
+/// The targets at 0.01 m (first peak within 25%, mean after impact within 10%) at
+/// the probes `which` of `PROBES`.
+fn targets<T: Real>(which: &[usize]) {
+    let Some(all) = compare(
         &format!("buchner {} 0.01 m", T::NAME),
         &simulate::<T>(Some(0.01)),
     ) else {
         return;
     };
-    for (f, (z, _)) in both.iter().zip(PROBES) {
-        assert!(
-            (f.peak[0] - f.peak[1]).abs() <= 0.25 * f.peak[1],
-            "first peak at {z} m: {f:?}"
-        );
-        assert!(
-            (f.mean[0] - f.mean[1]).abs() <= 0.10 * f.mean[1],
-            "mean after impact at {z} m: {f:?}"
-        );
+    for &k in which {
+        let (f, probe) = (&all[k], &PROBES[k]);
+        assert!(f.meets_targets(), "{} at {} m: {f:?}", probe.name, probe.z);
     }
 }
 
 #[test]
-#[ignore = "does not match yet (0.01 m, Riemann, f64): first peak 2.16x the record at 0.12 m and 1.47x at 0.16 m; mean after impact +1.8% at 0.12 m but -33% at 0.16 m (see the module doc)"]
-fn buchner_p1_matches_the_record_f64() {
-    targets::<f64>();
+#[ignore = "long: 0.01 m to T* = 7.3 (about 2.5 minutes on two cores); measured first peak 0.82x, mean +0.9%"]
+fn buchner_p1_at_0_2_h_meets_the_targets_f64() {
+    targets::<f64>(&[0]);
 }
 
 #[test]
-#[ignore = "does not match yet (0.01 m, Riemann, f32): first peak 0.86x and 0.87x the record, mean after impact +1.7% at 0.12 m but -33% at 0.16 m (see the module doc)"]
-fn buchner_p1_matches_the_record_f32() {
-    targets::<f32>();
+#[ignore = "long: 0.01 m to T* = 7.3 (about 2.5 minutes on two cores); measured first peak 0.79x, mean +0.8%"]
+fn buchner_p1_at_0_2_h_meets_the_targets_f32() {
+    targets::<f32>(&[0]);
+}
+
+#[test]
+#[ignore = "does not match yet (0.01 m, f64): P1 at 0.16 m first peak 0.34x, mean after impact -33%; P2 first peak 1.87x, mean +20% (see the module doc)"]
+fn buchner_p1_at_0_16_m_and_p2_match_the_records_f64() {
+    targets::<f64>(&[1, 2]);
 }

@@ -90,8 +90,8 @@ fn check(f: &Figures, scene: &Scene) {
         f.ran_to
     );
     // Splashes, not a failing run: at 0.04 m one particle is 0.08% of the dam break's water,
-    // and the runs exclude 0 to 17 of them (the tips of thin jets whose density falls
-    // below the band, a drop over the walls).
+    // and the runs exclude 0 to 3 of them (the tips of thin jets whose density falls below
+    // the band); the thin layer's 320 particles lose 0 to 3.
     assert!(
         f.excluded_fraction < 0.02,
         "{:.3}% of the mass excluded",
@@ -104,12 +104,13 @@ fn check(f: &Figures, scene: &Scene) {
     );
 }
 
-/// The standard dam break's 1 m x 2 m column in a 4 m wide tank whose walls are 5 m high, run
-/// to `until`: the run-up on the far wall rises past 3 m (over the standard tank's 3 m walls
-/// 1% of the water leaves by 1 s at 0.02 m, 5% by 1.4 s at 0.04 m), which would measure the
-/// walls' height rather than the scheme's robustness.
+/// The standard dam break's 1 m x 2 m column in a 4 m wide tank whose walls are 10 m high,
+/// run to `until`. The run-up's thin jet on the far wall climbs about 8.5 m (at 0.02 m; the
+/// particles that left 5 m walls rose at up to 8.3 m/s): over the standard tank's 3 m walls
+/// 1% of the water leaves by 1 s at 0.02 m, over 5 m walls 2.2% by 1.65 s, which would
+/// measure the walls' height rather than the scheme's robustness.
 fn dam_break(dp: f64, until: f64) -> Scene {
-    dam_break_2d(dp, 1.0, 2.0, 4.0, 5.0, until)
+    dam_break_2d(dp, 1.0, 2.0, 4.0, 10.0, until)
 }
 
 /// The dam break with a box 0.2 m wide and 0.4 m high on the floor at x = 2.0 m.
