@@ -12,7 +12,7 @@ use crate::physics::strain_rate::BinghamParams;
 use crate::plan::ModelPlan;
 use crate::real::{Real, Vector, vector_from};
 use crate::rigid::Body;
-use crate::scene::{Aabb, Scene, SceneError, Shifting, ViscousSolver, Wall, WallModel};
+use crate::scene::{Scene, SceneError, Shifting, ViscousSolver, Wall, WallModel};
 use crate::sim::{Params, Simulation};
 use crate::timestep::{DtLimit, DtStats};
 use nalgebra::Vector3;
@@ -320,24 +320,7 @@ fn solids_for_normals(scene: &Scene) -> Vec<Wall> {
         .zip(&scene.domain.max)
         .map(|(lo, hi)| hi - lo)
         .sum();
-    let far = 10.0 * extent + 1.0;
-    let mut out: Vec<Wall> = scene
-        .domain_walls
-        .iter()
-        .filter(|w| w.axis < scene.domain.min.len())
-        .map(|w| {
-            let mut lo: Vec<f64> = scene.domain.min.iter().map(|v| v - far).collect();
-            let mut hi: Vec<f64> = scene.domain.max.iter().map(|v| v + far).collect();
-            if w.upper {
-                lo[w.axis] = scene.domain.max[w.axis];
-            } else {
-                hi[w.axis] = scene.domain.min[w.axis];
-            }
-            Wall::Box(Aabb::new(&lo, &hi))
-        })
-        .collect();
-    out.extend(scene.walls.iter().cloned());
-    out
+    scene.solid_walls_with(10.0 * extent + 1.0)
 }
 
 /// Unit normal of the solid at wall particle `p`, pointing into the fluid side: the central

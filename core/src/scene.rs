@@ -871,7 +871,12 @@ impl Scene {
     /// thick and reaching as far past the domain on the other axes (so corners are filled),
     /// then `walls`.
     pub fn solid_walls(&self) -> Vec<Wall> {
-        let thick = self.wall_layers() as f64 * self.spacing;
+        self.solid_walls_with(self.wall_layers() as f64 * self.spacing)
+    }
+
+    /// As [`Scene::solid_walls`], with each domain wall `thick` thick and reaching `thick`
+    /// past the domain on the other axes.
+    pub(crate) fn solid_walls_with(&self, thick: f64) -> Vec<Wall> {
         let mut out: Vec<Wall> = self
             .domain_walls
             .iter()
