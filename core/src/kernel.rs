@@ -16,20 +16,8 @@ pub enum KernelKind {
     CubicSpline,
 }
 
-impl KernelKind {
-    /// Name as written in reports and scenarios.
-    pub fn name(self) -> &'static str {
-        match self {
-            KernelKind::WendlandC2 => "wendland-c2",
-            KernelKind::CubicSpline => "cubic-spline",
-        }
-    }
-}
-
 /// A radial smoothing kernel with support radius `2h`.
 pub trait Kernel<T: Real>: Copy + Send + Sync {
-    /// Smoothing length h.
-    fn h(&self) -> T;
     /// Support radius (2h): W = 0 beyond it.
     fn support(&self) -> T;
     /// Kernel value W(r).
@@ -68,10 +56,6 @@ impl<T: Real> WendlandC2<T> {
 }
 
 impl<T: Real> Kernel<T> for WendlandC2<T> {
-    #[inline(always)]
-    fn h(&self) -> T {
-        self.h
-    }
     #[inline(always)]
     fn support(&self) -> T {
         self.h + self.h
@@ -127,10 +111,6 @@ impl<T: Real> CubicSpline<T> {
 }
 
 impl<T: Real> Kernel<T> for CubicSpline<T> {
-    #[inline(always)]
-    fn h(&self) -> T {
-        self.h
-    }
     #[inline(always)]
     fn support(&self) -> T {
         self.h + self.h

@@ -18,38 +18,7 @@ pub struct SlideLaw {
     pub u_t: f64,
 }
 
-/// Gravity used by the closed forms (m/s2).
-const G: f64 = 9.81;
-
 impl SlideLaw {
-    /// From the block's properties: specific density gamma = rho_s / rho_w, slope (radians),
-    /// Coulomb coefficient mu_c, added-mass coefficient Cm, volume V (m3; area per unit width
-    /// in 2D), drag coefficient Cd and frontal area A_f (m2; height in 2D). A slide held by
-    /// friction (or lighter than water) gets a0 = u_t = 0 and stays at rest.
-    #[allow(clippy::too_many_arguments)]
-    pub fn from_block(
-        gamma: f64,
-        slope: f64,
-        mu_c: f64,
-        cm: f64,
-        volume: f64,
-        cd: f64,
-        frontal_area: f64,
-    ) -> Self {
-        // Friction that exceeds the drive holds the slide: no motion at all.
-        let drive = ((gamma - 1.0) * G * (slope.sin() - mu_c * slope.cos())).max(0.0);
-        SlideLaw {
-            a0: drive / (gamma + cm),
-            u_t: (2.0 * volume * drive / (cd * frontal_area)).sqrt(),
-        }
-    }
-
-    /// Terminal velocity of a semi-elliptical slide of length b (Watts/Grilli, mu_c = 0):
-    /// u_t = sqrt(g b pi (gamma - 1) sin theta / (2 Cd)).
-    pub fn semi_elliptical_terminal_velocity(b: f64, gamma: f64, slope: f64, cd: f64) -> f64 {
-        (G * b * std::f64::consts::PI * (gamma - 1.0) * slope.sin() / (2.0 * cd)).sqrt()
-    }
-
     /// True when the law does not move (a0 or u_t not positive).
     pub fn at_rest(&self) -> bool {
         !(self.a0 > 0.0 && self.u_t > 0.0)
@@ -121,27 +90,10 @@ mod tests {
     }
 
     #[test]
-    fn block_closed_forms_match_heinrich_values() {
-        // Heinrich (1992) orientation values: gamma = 2, 45 degrees, frictionless:
-        // a0 = 3.47 m/s2 with Cm = 0 and 2.31 m/s2 with Cm = 1.
-        let th = 45f64.to_radians();
-        let a = SlideLaw::from_block(2.0, th, 0.0, 0.0, 0.125, 1.0, 0.5).a0;
-        let b = SlideLaw::from_block(2.0, th, 0.0, 1.0, 0.125, 1.0, 0.5).a0;
-        assert!(
-            (a - 3.47).abs() < 5e-3 && (b - 2.31).abs() < 5e-3,
-            "{a} {b}"
-        );
-        // Friction at the angle of repose stops the drive.
-        let stuck = SlideLaw::from_block(2.0, th, 1.0, 1.0, 0.125, 1.0, 0.5);
-        assert!(stuck.a0.abs() < 1e-12 && stuck.u_t.abs() < 1e-6);
-        assert_eq!(stuck.displacement(3.0), 0.0);
-        let held = SlideLaw::from_block(2.0, th, 1.5, 1.0, 0.125, 1.0, 0.5);
-        assert!(held.at_rest() && held.velocity(1.0) == 0.0);
-        // The semi-elliptical form is the block form with V / A_f = pi b / 4.
-        let (bl, g, s, cd) = (0.395, 2.14, 15f64.to_radians(), 1.0);
-        let ut = SlideLaw::semi_elliptical_terminal_velocity(bl, g, s, cd);
-        let via_block =
-            SlideLaw::from_block(g, s, 0.0, 1.0, std::f64::consts::PI * bl / 4.0, cd, 1.0);
-        assert!((ut - via_block.u_t).abs() < 1e-12);
+    fn a_law_at_rest_does_not_move() {
+        let held = SlideLaw { a0: 0.0, u_t: 0.0 };
+        assert!(held.at_rest());
+        assert_eq!(held.velocity(1.0), 0.0);
+        assert_eq!(held.displacement(3.0), 0.0);
     }
 }

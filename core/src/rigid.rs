@@ -493,11 +493,6 @@ impl Body {
         self.local.is_empty()
     }
 
-    /// Unit direction of a sliding or prescribed motion (zero for free motion).
-    pub fn direction(&self) -> Vector3<f64> {
-        self.direction
-    }
-
     /// Position, velocity and acceleration of particle `k` (world frame).
     pub fn particle(&self, k: usize) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
         let r = self.rotation * self.local[k];
