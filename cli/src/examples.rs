@@ -1,7 +1,8 @@
 //! `slidewave example NAME`: the bundled cases, built in code, run with output.
 
 use crate::Precision;
-use crate::solve::{progress_printer, report_outcome, solve};
+use crate::progress::Reporter;
+use crate::solve::{report_outcome, solve};
 use clap::ValueEnum;
 use slidewave_core::cases;
 use slidewave_core::runner::RunOptions;
@@ -57,12 +58,10 @@ pub fn run(
             eprintln!("{s}");
         }
     };
-    let mut printer = progress_printer(2.0);
-    let mut silent = |_: &slidewave_core::runner::Progress| {};
-    let progress: &mut (dyn FnMut(&slidewave_core::runner::Progress) + Send) =
-        if quiet { &mut silent } else { &mut printer };
-    report_outcome(
-        solve(&scene, precision, &opts, &mut on_build, progress),
-        out,
-    )
+    let mut reporter = Reporter::new(quiet, 2.0);
+    let result = solve(&scene, precision, &opts, &mut on_build, &mut |p| {
+        reporter.update(p)
+    });
+    reporter.finish();
+    report_outcome(result, out)
 }

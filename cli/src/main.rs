@@ -3,11 +3,13 @@
 
 mod bench;
 mod examples;
+mod progress;
 mod scenario_cmd;
 mod solve;
 mod study;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::num::NonZeroUsize;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -33,6 +35,76 @@ struct Cli {
     command: Command,
 }
 
+/// `--precision`, shared by the commands that build a solver.
+#[derive(Args, Clone, Copy, Debug)]
+struct PrecisionArg {
+    /// Solver precision (default: the scenario's, else f64).
+    #[arg(long, value_enum)]
+    precision: Option<Precision>,
+}
+
+/// `--threads`, shared by the commands that run one simulation at a time.
+#[derive(Args, Clone, Copy, Debug)]
+struct ThreadsArg {
+    /// Worker threads (default: all cores; results are identical for any count).
+    #[arg(long)]
+    threads: Option<NonZeroUsize>,
+}
+
+impl ThreadsArg {
+    fn get(self) -> usize {
+        self.threads.map_or_else(default_threads, NonZeroUsize::get)
+    }
+}
+
+/// `--spacing`, shared by every command that reads a scenario or builds a case.
+#[derive(Args, Clone, Copy, Debug)]
+struct SpacingArg {
+    /// Particle spacing in m (replaces the scenario's or the case's).
+    #[arg(long, allow_negative_numbers = true)]
+    spacing: Option<f64>,
+}
+
+/// `--until`, shared by the commands that run a whole scene.
+#[derive(Args, Clone, Copy, Debug)]
+struct UntilArg {
+    /// End time in s (replaces the duration).
+    #[arg(long, allow_negative_numbers = true)]
+    until: Option<f64>,
+}
+
+impl UntilArg {
+    /// The end time, refused unless a positive number of seconds.
+    fn get(self) -> Result<Option<f64>, ExitCode> {
+        match self.until {
+            Some(t) if !(t.is_finite() && t > 0.0) => {
+                eprintln!("error: --until must be a positive number of seconds");
+                Err(ExitCode::from(2))
+            }
+            t => Ok(t),
+        }
+    }
+}
+
+/// `--out` and `--quiet`, shared by the commands that write a run's output.
+#[derive(Args, Clone, Debug)]
+struct OutputArgs {
+    /// Output directory (created if missing).
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// No progress display.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// `--max-particles`, shared by `run` and `check`.
+#[derive(Args, Clone, Copy, Debug)]
+struct LimitArg {
+    /// Refuse scenes estimated above this many particles.
+    #[arg(long, default_value_t = 20_000_000)]
+    max_particles: u64,
+}
+
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Run a scenario file: writes run.json, the .pvd and .vtu snapshots, gauges.csv,
@@ -40,65 +112,45 @@ enum Command {
     Run {
         /// Scenario file (.sw).
         file: PathBuf,
-        /// Output directory (created if missing).
-        #[arg(long, default_value = "out")]
-        out: PathBuf,
-        /// Solver precision (default: the scenario's, else f64).
-        #[arg(long, value_enum)]
-        precision: Option<Precision>,
-        /// Worker threads (results are identical for any count).
-        #[arg(long, default_value_t = default_threads())]
-        threads: usize,
-        /// Particle spacing in m (replaces the scenario's).
-        #[arg(long)]
-        spacing: Option<f64>,
-        /// End time in s (replaces the scenario's duration).
-        #[arg(long)]
-        until: Option<f64>,
-        /// No progress display.
-        #[arg(long)]
-        quiet: bool,
-        /// Refuse scenes estimated above this many particles.
-        #[arg(long, default_value_t = 20_000_000)]
-        max_particles: u64,
+        #[command(flatten)]
+        output: OutputArgs,
+        #[command(flatten)]
+        precision: PrecisionArg,
+        #[command(flatten)]
+        threads: ThreadsArg,
+        #[command(flatten)]
+        spacing: SpacingArg,
+        #[command(flatten)]
+        until: UntilArg,
+        #[command(flatten)]
+        limit: LimitArg,
     },
     /// Parse and check a scenario and print its summary (particles per material, model plan,
     /// estimated dt and memory). Nothing is run.
     Check {
         /// Scenario file (.sw).
         file: PathBuf,
-        /// Precision to size the summary for.
-        #[arg(long, value_enum)]
-        precision: Option<Precision>,
-        /// Particle spacing in m (replaces the scenario's).
-        #[arg(long)]
-        spacing: Option<f64>,
-        /// Refuse scenes estimated above this many particles.
-        #[arg(long, default_value_t = 20_000_000)]
-        max_particles: u64,
+        #[command(flatten)]
+        precision: PrecisionArg,
+        #[command(flatten)]
+        spacing: SpacingArg,
+        #[command(flatten)]
+        limit: LimitArg,
     },
     /// Run one of the bundled cases and write VTK, .pvd and run.json to --out.
     Example {
         /// Which case.
         name: examples::Example,
-        /// Output directory (created if missing).
-        #[arg(long, default_value = "out")]
-        out: PathBuf,
-        /// Solver precision.
-        #[arg(long, value_enum, default_value_t = Precision::F64)]
-        precision: Precision,
-        /// Worker threads (results are identical for any count).
-        #[arg(long, default_value_t = default_threads())]
-        threads: usize,
-        /// Particle spacing in m (overrides the case's).
-        #[arg(long)]
-        spacing: Option<f64>,
-        /// End time in s (overrides the case's duration).
-        #[arg(long)]
-        until: Option<f64>,
-        /// No progress lines.
-        #[arg(long)]
-        quiet: bool,
+        #[command(flatten)]
+        output: OutputArgs,
+        #[command(flatten)]
+        precision: PrecisionArg,
+        #[command(flatten)]
+        threads: ThreadsArg,
+        #[command(flatten)]
+        spacing: SpacingArg,
+        #[command(flatten)]
+        until: UntilArg,
     },
     /// Benchmark: the standard 2D dam break (1 m x 2 m column, 4 m x 3 m tank) at several spacings,
     /// precisions and thread counts; prints particle-steps per second and the front at 0.2 s.
@@ -133,15 +185,12 @@ enum Command {
         /// Set every Bingham material's max_viscosity (Pa s) for both runs.
         #[arg(long)]
         max_viscosity: Option<f64>,
-        /// Override the particle spacing (m).
-        #[arg(long)]
-        spacing: Option<f64>,
-        /// Precision.
-        #[arg(long, value_enum, default_value = "f64")]
-        precision: Precision,
-        /// Worker threads (default: all cores).
-        #[arg(long)]
-        threads: Option<usize>,
+        #[command(flatten)]
+        spacing: SpacingArg,
+        #[command(flatten)]
+        precision: PrecisionArg,
+        #[command(flatten)]
+        threads: ThreadsArg,
         /// Which solvers to run (the ratios need both).
         #[arg(
             long,
@@ -180,43 +229,66 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Run {
             file,
-            out,
+            output,
             precision,
             threads,
             spacing,
             until,
-            quiet,
-            max_particles,
+            limit,
         } => {
+            let until = match until.get() {
+                Ok(t) => t,
+                Err(code) => return code,
+            };
             let inputs = scenario_cmd::Inputs {
                 file,
-                spacing,
-                max_particles,
+                spacing: spacing.spacing,
+                max_particles: limit.max_particles,
             };
-            scenario_cmd::run(&inputs, &out, precision, threads, until, quiet)
+            scenario_cmd::run(
+                &inputs,
+                &output.out,
+                precision.precision,
+                threads.get(),
+                until,
+                output.quiet,
+            )
         }
         Command::Check {
             file,
             precision,
             spacing,
-            max_particles,
+            limit,
         } => {
             let inputs = scenario_cmd::Inputs {
                 file,
-                spacing,
-                max_particles,
+                spacing: spacing.spacing,
+                max_particles: limit.max_particles,
             };
-            scenario_cmd::check(&inputs, precision)
+            scenario_cmd::check(&inputs, precision.precision)
         }
         Command::Example {
             name,
-            out,
+            output,
             precision,
             threads,
             spacing,
             until,
-            quiet,
-        } => examples::run(name, &out, precision, threads, spacing, until, quiet),
+        } => {
+            let until = match until.get() {
+                Ok(t) => t,
+                Err(code) => return code,
+            };
+            examples::run(
+                name,
+                &output.out,
+                precision.precision.unwrap_or(Precision::F64),
+                threads.get(),
+                spacing.spacing,
+                until,
+                output.quiet,
+            )
+        }
         Command::Bench {
             spacings,
             precisions,
@@ -236,13 +308,15 @@ fn main() -> ExitCode {
         } => {
             let inputs = scenario_cmd::Inputs {
                 file,
-                spacing,
+                spacing: spacing.spacing,
                 max_particles: slidewave_core::scene::Numerics::default().max_particles,
             };
-            let mut scene = match scenario_cmd::load(&inputs) {
-                Ok((s, _)) => s.scene,
+            let (scenario, _) = match scenario_cmd::load(&inputs) {
+                Ok(s) => s,
                 Err(code) => return code,
             };
+            let precision = scenario_cmd::precision_of(precision.precision, &scenario);
+            let mut scene = scenario.scene;
             if let Some(eta) = max_viscosity {
                 if !(eta.is_finite() && eta > 0.0) {
                     eprintln!("error: --max-viscosity must be a positive number of Pa s");
@@ -254,13 +328,19 @@ fn main() -> ExitCode {
                     }
                 }
             }
-            study::viscosity(
-                &scene,
-                precision,
-                &at,
-                threads.unwrap_or_else(default_threads),
-                &solvers,
-            )
+            study::viscosity(&scene, precision, &at, threads.get(), &solvers)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Cli;
+    use clap::CommandFactory;
+
+    /// clap's own consistency checks over every command and flag.
+    #[test]
+    fn the_command_line_is_consistent() {
+        Cli::command().debug_assert();
     }
 }

@@ -1,9 +1,9 @@
 //! `slidewave run FILE` and `slidewave check FILE`.
 
 use crate::Precision;
-use crate::solve::{excluded_note, progress_printer, report_outcome, solve};
-use indicatif::{ProgressBar, ProgressStyle};
-use slidewave_core::runner::{Progress, RunOptions};
+use crate::progress::Reporter;
+use crate::solve::{report_outcome, solve};
+use slidewave_core::runner::RunOptions;
 use slidewave_core::{Real, Scene, build};
 use slidewave_dsl::{CompileOptions, Scenario, compile};
 use std::io::IsTerminal;
@@ -73,7 +73,8 @@ pub fn load(inputs: &Inputs) -> Result<(Scenario, String), ExitCode> {
     }
 }
 
-fn precision_of(flag: Option<Precision>, scenario: &Scenario) -> Precision {
+/// The precision flag if given, else the scenario's `precision`, else f64.
+pub fn precision_of(flag: Option<Precision>, scenario: &Scenario) -> Precision {
     flag.unwrap_or(match scenario.precision.as_deref() {
         Some("f32") => Precision::F32,
         _ => Precision::F64,
@@ -95,10 +96,6 @@ pub fn run(
     };
     let mut scene = scenario.scene.clone();
     if let Some(t) = until {
-        if !(t.is_finite() && t > 0.0) {
-            eprintln!("error: --until must be a positive number of seconds");
-            return ExitCode::from(2);
-        }
         scene.duration = t;
     }
     if let Err(e) = std::fs::create_dir_all(out) {
@@ -123,44 +120,11 @@ pub fn run(
             eprintln!("{s}");
         }
     };
-    let bar = if !quiet && std::io::stderr().is_terminal() {
-        let b = ProgressBar::new(1000);
-        b.set_style(
-            ProgressStyle::with_template("{bar:30} {msg} [{elapsed_precise}, ETA {eta}]")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        Some(b)
-    } else {
-        None
-    };
-    let mut lines = progress_printer(10.0);
-    let mut last_draw = 0.0;
-    let mut progress = |p: &Progress| {
-        if quiet {
-            return;
-        }
-        match &bar {
-            Some(b) => {
-                if p.elapsed - last_draw > 0.1 || p.time >= p.until {
-                    last_draw = p.elapsed;
-                    b.set_position((1000.0 * p.time / p.until).round() as u64);
-                    b.set_message(format!(
-                        "t = {:.4} / {:.4} s  step {}  {:.2e} particle-steps/s{}",
-                        p.time,
-                        p.until,
-                        p.steps,
-                        p.particle_steps_per_second,
-                        excluded_note(p)
-                    ));
-                }
-            }
-            None => lines(p),
-        }
-    };
-    let result = solve(&scene, precision, &opts, &mut on_build, &mut progress);
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
+    let mut reporter = Reporter::new(quiet, 10.0);
+    let result = solve(&scene, precision, &opts, &mut on_build, &mut |p| {
+        reporter.update(p)
+    });
+    reporter.finish();
     report_outcome(result, out)
 }
 

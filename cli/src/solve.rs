@@ -65,45 +65,6 @@ pub fn solve(
     }
 }
 
-/// "  excluded N (x% of the mass)" once a particle has been excluded, else nothing.
-pub fn excluded_note(p: &Progress) -> String {
-    if p.excluded == 0 {
-        String::new()
-    } else {
-        format!(
-            "  excluded {} ({:.3}% of the mass)",
-            p.excluded,
-            100.0 * p.excluded_fraction
-        )
-    }
-}
-
-/// A progress printer: one line on stderr every `every` seconds of wall time.
-pub fn progress_printer(every: f64) -> impl FnMut(&Progress) + Send {
-    let mut next = every;
-    move |p: &Progress| {
-        if p.elapsed >= next || p.time >= p.until {
-            next = p.elapsed + every;
-            let frac = (p.time / p.until).clamp(0.0, 1.0);
-            let eta = if frac > 0.0 {
-                p.elapsed * (1.0 - frac) / frac
-            } else {
-                0.0
-            };
-            eprintln!(
-                "  t = {:.4} / {:.4} s  step {}  {:.3e} particle-steps/s{}  elapsed {:.1} s  ETA {:.1} s",
-                p.time,
-                p.until,
-                p.steps,
-                p.particle_steps_per_second,
-                excluded_note(p),
-                p.elapsed,
-                eta
-            );
-        }
-    }
-}
-
 /// Prints the outcome of a run and maps it to the exit code: 0 completed, 1 the run stopped
 /// (health check or output error), 2 the scene could not be built.
 pub fn report_outcome(

@@ -6,7 +6,7 @@
 //! is its largest value, the trough its smallest. The slide front is the largest x of a Bingham
 //! material's particles plus dp/2.
 
-use crate::solve::progress_printer;
+use crate::progress::Reporter;
 use crate::{Precision, SolverKind};
 use slidewave_core::gauges::surface_elevation;
 use slidewave_core::runner::{RunOptions, run};
@@ -71,8 +71,10 @@ fn series<T: Real>(
     let mut cg = None;
     for &t in times {
         let opts = RunOptions::quiet(t, threads);
-        let rep = run(&mut sim, &opts, &mut progress_printer(10.0))
-            .map_err(|e| format!("{name} run stopped: {e}"))?;
+        let mut reporter = Reporter::new(false, 10.0);
+        let rep = run(&mut sim, &opts, &mut |p| reporter.update(p));
+        reporter.finish();
+        let rep = rep.map_err(|e| format!("{name} run stopped: {e}"))?;
         wall += rep.wall_seconds;
         let line = surface_line(&sim, &xs);
         let diffs = line

@@ -236,3 +236,58 @@ fn check_says_what_the_scene_sets() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// The flags every running command shares are checked once, for every command: no thread
+/// count of zero, no end time that is not a positive number of seconds.
+#[test]
+fn shared_flags_refuse_bad_values_in_every_command() {
+    let sw = scenario("dam-break-2d.sw");
+    let out_dir = tmp("shared-flags");
+    let cases: Vec<Vec<std::ffi::OsString>> = vec![
+        vec![
+            "run".into(),
+            sw.clone().into(),
+            "--threads".into(),
+            "0".into(),
+        ],
+        vec![
+            "example".into(),
+            "hydrostatic-2d".into(),
+            "--threads".into(),
+            "0".into(),
+        ],
+        vec![
+            "run".into(),
+            sw.clone().into(),
+            "--until".into(),
+            "-1".into(),
+        ],
+        vec![
+            "example".into(),
+            "hydrostatic-2d".into(),
+            "--until".into(),
+            "0".into(),
+        ],
+        vec![
+            "study".into(),
+            "viscosity".into(),
+            sw.into(),
+            "--threads".into(),
+            "0".into(),
+        ],
+    ];
+    for args in cases {
+        let mut cmd = bin();
+        cmd.args(&args);
+        if args[0] != "study" {
+            cmd.arg("--out").arg(&out_dir);
+        }
+        let out = cmd.output().expect("runs");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("--threads") || err.contains("--until"),
+            "{args:?}: {err}"
+        );
+    }
+}
