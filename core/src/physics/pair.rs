@@ -184,7 +184,7 @@ pub struct ContactTerms<T: Real> {
 /// pass (its reaction) share it, so a body feels exactly what the fluid does.
 ///
 /// With `riemann_c0` (the Riemann scheme) a wall particle with a normal n_w takes the wall
-/// Riemann problem of Zhang, Hu & Adams (2017, section 3.3): the wall's state mirrors the
+/// Riemann problem of Zhang, Hu & Adams (2017): the wall's state mirrors the
 /// fluid's normal velocity, U_L - U_R = 2 (v_w - v_a) . n_w, and the pressure term uses
 /// 2 P* from [`riemann_pressure`]. It dissipates only the approach along the wall's normal, so
 /// fluid running along a floor is not braked (taken along the pair direction instead, a
