@@ -182,7 +182,7 @@ fn a_thin_layer_runs_down_a_slope_f32() {
 }
 
 #[test]
-#[ignore = "long (dam break to 2.5 s at 0.02 m and 0.01 m, about 15 minutes on 2 cores)"]
+#[ignore = "long (dam break to 2.5 s at 0.02 m and 0.01 m in f64 and f32: 53 minutes on 2 cores beside other runs)"]
 fn dam_break_runs_through_impact_and_overturning_fine() {
     for dp in [0.02, 0.01] {
         let s = dam_break(dp, 2.5);
@@ -192,7 +192,7 @@ fn dam_break_runs_through_impact_and_overturning_fine() {
 }
 
 #[test]
-#[ignore = "long (dam break onto a box to 2 s at 0.02 m, about 3 minutes on 2 cores)"]
+#[ignore = "long (dam break onto a box to 2 s at 0.02 m in f64 and f32: 6 minutes on 2 cores beside other runs)"]
 fn dam_break_onto_a_box_runs_to_2_s_fine() {
     let s = dam_break_onto_a_box(0.02, 2.0);
     check(&run_hard::<f64>("dam break onto a box", &s), &s);
