@@ -773,7 +773,11 @@ pub fn compile(src: &str, file: Pair<Rule>, opts: &CompileOptions) -> Result<Sce
     }
     for r in &rigids {
         if !slides.iter().any(|s| s.0 == r.0) {
-            defaults.push(format!("note: material {} is defined but not used", r.0));
+            let (line, _) = crate::error::line_col(cx.src, r.2.start);
+            defaults.push(format!(
+                "note: material {} (line {line}) is defined but not used",
+                r.0
+            ));
         }
     }
     if regions.is_empty() {
@@ -788,11 +792,11 @@ pub fn compile(src: &str, file: Pair<Rule>, opts: &CompileOptions) -> Result<Sce
             .iter()
             .any(|r| fluids[r.material].name == m.fluid.name)
         {
+            let (line, _) = crate::error::line_col(cx.src, m.span.start);
             defaults.push(format!(
-                "note: material {} is defined but not used",
+                "note: material {} (line {line}) is defined but not used",
                 m.fluid.name
             ));
-            let _ = &m.span;
         }
     }
 

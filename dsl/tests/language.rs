@@ -581,3 +581,18 @@ fn the_shape_hint_lists_every_shape() {
         assert!(hint.contains(shape), "{hint}");
     }
 }
+
+/// A material that no region or slide uses is noted, with the line that defines it.
+#[test]
+fn an_unused_material_is_noted_with_its_line() {
+    let s = ok(
+        "dimension 2\nspacing 0.05 m\nduration 0.1 s\ndomain (0, 0) (1, 1) walls left right bottom\nmaterial water { newtonian density 1000 kg/m3 viscosity 1.0e-3 Pa.s }\nmaterial oil { newtonian density 900 kg/m3 viscosity 0.1 Pa.s }\nregion water box (0, 0) (1, 0.5)\n",
+    );
+    assert!(
+        s.defaults
+            .iter()
+            .any(|d| d == "note: material oil (line 6) is defined but not used"),
+        "{:?}",
+        s.defaults
+    );
+}
