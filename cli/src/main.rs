@@ -97,6 +97,21 @@ struct OutputArgs {
     quiet: bool,
 }
 
+/// The flags of a command that runs one scene with output: `run` and `example`.
+#[derive(Args, Clone, Debug)]
+struct RunArgs {
+    #[command(flatten)]
+    output: OutputArgs,
+    #[command(flatten)]
+    precision: PrecisionArg,
+    #[command(flatten)]
+    threads: ThreadsArg,
+    #[command(flatten)]
+    spacing: SpacingArg,
+    #[command(flatten)]
+    until: UntilArg,
+}
+
 /// `--max-particles`, shared by `run` and `check`.
 #[derive(Args, Clone, Copy, Debug)]
 struct LimitArg {
@@ -113,15 +128,7 @@ enum Command {
         /// Scenario file (.sw).
         file: PathBuf,
         #[command(flatten)]
-        output: OutputArgs,
-        #[command(flatten)]
-        precision: PrecisionArg,
-        #[command(flatten)]
-        threads: ThreadsArg,
-        #[command(flatten)]
-        spacing: SpacingArg,
-        #[command(flatten)]
-        until: UntilArg,
+        run: RunArgs,
         #[command(flatten)]
         limit: LimitArg,
     },
@@ -142,15 +149,7 @@ enum Command {
         /// Which case.
         name: examples::Example,
         #[command(flatten)]
-        output: OutputArgs,
-        #[command(flatten)]
-        precision: PrecisionArg,
-        #[command(flatten)]
-        threads: ThreadsArg,
-        #[command(flatten)]
-        spacing: SpacingArg,
-        #[command(flatten)]
-        until: UntilArg,
+        run: RunArgs,
     },
     /// Benchmark: the standard 2D dam break (1 m x 2 m column, 4 m x 3 m tank) at several spacings,
     /// precisions and thread counts; prints particle-steps per second and the front at 0.2 s.
@@ -227,31 +226,23 @@ fn default_threads() -> usize {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run {
-            file,
-            output,
-            precision,
-            threads,
-            spacing,
-            until,
-            limit,
-        } => {
-            let until = match until.get() {
+        Command::Run { file, run, limit } => {
+            let until = match run.until.get() {
                 Ok(t) => t,
                 Err(code) => return code,
             };
             let inputs = scenario_cmd::Inputs {
                 file,
-                spacing: spacing.spacing,
+                spacing: run.spacing.spacing,
                 max_particles: limit.max_particles,
             };
             scenario_cmd::run(
                 &inputs,
-                &output.out,
-                precision.precision,
-                threads.get(),
+                &run.output.out,
+                run.precision.precision,
+                run.threads.get(),
                 until,
-                output.quiet,
+                run.output.quiet,
             )
         }
         Command::Check {
@@ -267,26 +258,19 @@ fn main() -> ExitCode {
             };
             scenario_cmd::check(&inputs, precision.precision)
         }
-        Command::Example {
-            name,
-            output,
-            precision,
-            threads,
-            spacing,
-            until,
-        } => {
-            let until = match until.get() {
+        Command::Example { name, run } => {
+            let until = match run.until.get() {
                 Ok(t) => t,
                 Err(code) => return code,
             };
             examples::run(
                 name,
-                &output.out,
-                precision.precision.unwrap_or(Precision::F64),
-                threads.get(),
-                spacing.spacing,
+                &run.output.out,
+                run.precision.precision.unwrap_or(Precision::F64),
+                run.threads.get(),
+                run.spacing.spacing,
                 until,
-                output.quiet,
+                run.output.quiet,
             )
         }
         Command::Bench {
