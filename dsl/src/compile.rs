@@ -656,6 +656,13 @@ pub fn compile(src: &str, file: Pair<Rule>, opts: &CompileOptions) -> Result<Sce
         }
     };
     if let Some(s) = opts.spacing {
+        if !(s.is_finite() && s > 0.0) {
+            return cx.err(
+                dp_span,
+                format!("the spacing given on the command line, {s}, is not a positive length"),
+                "give --spacing in m, e.g. --spacing 0.02",
+            );
+        }
         dp = s;
     }
     let duration = match duration {

@@ -596,3 +596,23 @@ fn an_unused_material_is_noted_with_its_line() {
         s.defaults
     );
 }
+
+/// A spacing override that is not a positive length is refused at the `spacing` statement.
+#[test]
+fn a_bad_spacing_override_is_refused_at_the_spacing_line() {
+    let src = format!("{BASE}water level 1 m\n");
+    for bad in [-0.02, 0.0, f64::NAN] {
+        let opts = CompileOptions {
+            spacing: Some(bad),
+            ..CompileOptions::default()
+        };
+        match compile(&src, &opts) {
+            Ok(_) => panic!("--spacing {bad} compiled"),
+            Err(e) => {
+                assert_eq!(e.line, 3, "{e}");
+                assert!(e.message.contains("not a positive length"), "{e}");
+                assert!(e.help.is_some());
+            }
+        }
+    }
+}
