@@ -2,7 +2,7 @@
 
 use crate::Precision;
 use crate::progress::Reporter;
-use crate::solve::{report_outcome, solve};
+use crate::solve::{TypedJob, report_outcome, solve, with_types};
 use slidewave_core::runner::RunOptions;
 use slidewave_core::{Real, Scene, build};
 use slidewave_dsl::{CompileOptions, Scenario, compile};
@@ -128,6 +128,16 @@ pub fn run(
     report_outcome(result, out)
 }
 
+/// `check`'s summary of one scene, as a [`TypedJob`].
+struct Summary<'a>(&'a Scene);
+
+impl TypedJob for Summary<'_> {
+    type Output = Result<String, String>;
+    fn run<T: Real, const D: usize>(self) -> Self::Output {
+        summary::<T, D>(self.0)
+    }
+}
+
 fn summary<T: Real, const D: usize>(scene: &Scene) -> Result<String, String> {
     let sim = build::<T, D>(scene).map_err(|e| e.to_string())?;
     let mut counts = vec![0usize; scene.fluids.len()];
@@ -222,12 +232,12 @@ pub fn check(inputs: &Inputs, precision: Option<Precision>) -> ExitCode {
     };
     let p = precision_of(precision, &scenario);
     let s = &scenario.scene;
-    let text = match (p, s.dimension) {
-        (Precision::F32, 2) => summary::<f32, 2>(s),
-        (Precision::F64, 2) => summary::<f64, 2>(s),
-        (Precision::F32, _) => summary::<f32, 3>(s),
-        (Precision::F64, _) => summary::<f64, 3>(s),
-    };
+    let text = with_types(p, s.dimension, Summary(s)).unwrap_or_else(|| {
+        Err(format!(
+            "a scene has 2 or 3 dimensions, not {}",
+            s.dimension
+        ))
+    });
     match text {
         Ok(t) => {
             println!("{t}");

@@ -46,6 +46,46 @@ fn solve_typed<T: Real, const D: usize>(
     })
 }
 
+/// A computation written once for every solver type: `run` is monomorphised for f32 and f64,
+/// 2D and 3D, and [`with_types`] picks one.
+pub trait TypedJob {
+    /// What the computation returns.
+    type Output;
+    /// The computation with float type `T` in `D` dimensions.
+    fn run<T: Real, const D: usize>(self) -> Self::Output;
+}
+
+/// Runs `job` with the types of `precision` and `dimension`; None for a dimension other
+/// than 2 or 3 (the scene's validation refuses those first).
+pub fn with_types<J: TypedJob>(
+    precision: Precision,
+    dimension: usize,
+    job: J,
+) -> Option<J::Output> {
+    Some(match (precision, dimension) {
+        (Precision::F32, 2) => job.run::<f32, 2>(),
+        (Precision::F64, 2) => job.run::<f64, 2>(),
+        (Precision::F32, 3) => job.run::<f32, 3>(),
+        (Precision::F64, 3) => job.run::<f64, 3>(),
+        _ => return None,
+    })
+}
+
+/// A build and run of one scene, as a [`TypedJob`].
+struct Solve<'a, 'b> {
+    scene: &'a Scene,
+    opts: &'a RunOptions,
+    on_build: &'b mut dyn FnMut(&str),
+    progress: &'b mut (dyn FnMut(&Progress) + Send),
+}
+
+impl TypedJob for Solve<'_, '_> {
+    type Output = Result<Outcome, SolveError>;
+    fn run<T: Real, const D: usize>(self) -> Self::Output {
+        solve_typed::<T, D>(self.scene, self.opts, self.on_build, self.progress)
+    }
+}
+
 /// Builds and runs `scene` with the solver of the given precision and the scene's dimension.
 pub fn solve(
     scene: &Scene,
@@ -54,15 +94,17 @@ pub fn solve(
     on_build: &mut dyn FnMut(&str),
     progress: &mut (dyn FnMut(&Progress) + Send),
 ) -> Result<Outcome, SolveError> {
-    match (precision, scene.dimension) {
-        (Precision::F32, 2) => solve_typed::<f32, 2>(scene, opts, on_build, progress),
-        (Precision::F64, 2) => solve_typed::<f64, 2>(scene, opts, on_build, progress),
-        (Precision::F32, 3) => solve_typed::<f32, 3>(scene, opts, on_build, progress),
-        (Precision::F64, 3) => solve_typed::<f64, 3>(scene, opts, on_build, progress),
-        (_, d) => Err(SolveError::Build(BuildError::Scene(
-            slidewave_core::scene::SceneError::Dimension(d),
-        ))),
-    }
+    let job = Solve {
+        scene,
+        opts,
+        on_build,
+        progress,
+    };
+    with_types(precision, scene.dimension, job).unwrap_or(Err(SolveError::Build(
+        BuildError::Scene(slidewave_core::scene::SceneError::Dimension(
+            scene.dimension,
+        )),
+    )))
 }
 
 /// Prints the outcome of a run and maps it to the exit code: 0 completed, 1 the run stopped
