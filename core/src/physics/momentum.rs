@@ -163,8 +163,13 @@ pub fn run<
                     v_visc: va - walls.vel_visc[w],
                     rho_a,
                     rho_w: walls.rho[w],
-                    approach: (walls.vel[w] - va).dot(&walls.normal[w]),
-                    has_normal: walls.normal[w].norm_squared() > T::zero(),
+                    // Only the Riemann wall term reads the normal: no loads for the others.
+                    approach: if SCHEME == RIEMANN {
+                        (walls.vel[w] - va).dot(&walls.normal[w])
+                    } else {
+                        T::zero()
+                    },
+                    has_normal: SCHEME == RIEMANN && walls.normal[w].norm_squared() > T::zero(),
                 };
                 pair::wall_contact(&mut acc, &contact, &pair);
             });
