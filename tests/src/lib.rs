@@ -423,6 +423,19 @@ pub fn compare_wave(ts: &[f64], ys: &[f64], tm: &[f64], ym: &[f64], until: f64) 
     }
 }
 
+/// Opens a CSV file and reads its header row.
+pub fn csv_with_header(path: &std::path::Path) -> (csv::Reader<std::fs::File>, Vec<String>) {
+    let mut rows =
+        csv::Reader::from_path(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let header = rows
+        .headers()
+        .expect("a header row")
+        .iter()
+        .map(String::from)
+        .collect();
+    (rows, header)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

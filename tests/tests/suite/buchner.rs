@@ -108,13 +108,7 @@ fn simulate<T: Real>(spacing: Option<f64>) -> Signal {
     if let Err(e) = run(&mut sim, &opts, &mut |_| {}) {
         panic!("the run stopped: {e}");
     }
-    let mut rows = csv::Reader::from_path(dir.join("gauges.csv")).expect("gauges.csv");
-    let header: Vec<String> = rows
-        .headers()
-        .expect("header")
-        .iter()
-        .map(String::from)
-        .collect();
+    let (mut rows, header) = slidewave_tests::csv_with_header(&dir.join("gauges.csv"));
     let column = |z: f64| {
         let name = format!("pressure at ({wall};{z}) m [Pa]");
         header

@@ -63,13 +63,7 @@ fn excluded_run<T: Real>() {
     assert!(sim.fluid.pos.iter().all(|x| x[1].to_f64() <= top));
 
     // excluded.csv has one row per excluded particle, with the columns the docs list.
-    let mut rows = csv::Reader::from_path(dir.join("excluded.csv")).expect("excluded.csv");
-    let header: Vec<String> = rows
-        .headers()
-        .expect("header")
-        .iter()
-        .map(String::from)
-        .collect();
+    let (mut rows, header) = slidewave_tests::csv_with_header(&dir.join("excluded.csv"));
     assert_eq!(
         header,
         [
