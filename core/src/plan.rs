@@ -16,7 +16,8 @@ pub struct ModelPlan {
     pub density_diffusion: bool,
     /// The Riemann pressure term and its density diffusion (Zhang, Hu & Adams 2017).
     pub riemann: bool,
-    /// The scene has walls.
+    /// The scene has wall particles: walls, or rigid bodies (a body's particles are wall
+    /// particles, and need the wall passes even in a scene without walls).
     pub walls: bool,
     /// Wall model used when there are walls.
     pub wall_model: WallModel,
@@ -50,7 +51,9 @@ impl ModelPlan {
             artificial_viscosity: !riemann && scene.numerics.artificial_viscosity > 0.0,
             density_diffusion: !riemann && scene.numerics.delta > 0.0,
             riemann,
-            walls: !scene.walls.is_empty() || !scene.domain_walls.is_empty(),
+            walls: !scene.walls.is_empty()
+                || !scene.domain_walls.is_empty()
+                || !scene.bodies.is_empty(),
             wall_model: scene.numerics.wall_model,
             phases: scene.fluids.len(),
             bingham: scene.fluids.iter().any(|f| f.bingham.is_some()),
