@@ -7,12 +7,12 @@ use crate::geometry::{place_fluid, place_walls, wall_distance};
 use crate::grid::CellGrid;
 use crate::particles::{FluidParticles, WallParticles};
 use crate::physics::implicit_viscosity::{self, SolveStats};
-use crate::physics::shifting::{MAX_SHIFT, ON_SURFACE, Shift};
+use crate::physics::shifting::{MAX_SHIFT, Shift};
 use crate::physics::strain_rate::BinghamParams;
-use crate::plan::ModelPlan;
+use crate::plan::{ModelPlan, StepLimits};
 use crate::real::{Real, Vector, vector_from};
 use crate::rigid::Body;
-use crate::scene::{Scene, SceneError, Shifting, ViscousSolver, Wall, WallModel};
+use crate::scene::{Scene, SceneError, Wall, WallModel};
 use crate::sim::{Params, Simulation};
 use crate::timestep::{DtLimit, DtStats};
 use nalgebra::Vector3;
@@ -261,14 +261,17 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
         shift_coef_h: T::of(n.shifting_coef * h),
         max_shift: T::of(MAX_SHIFT * dp),
     };
-    let mut plan = ModelPlan::for_scene(scene);
-    if plan.bingham && n.viscous_solver == ViscousSolver::Auto && nu_max > 0.0 {
-        // Implicit pays for itself once the soil's viscosity cap pushes the explicit viscous
-        // limit below the acoustic one. Newtonian scenes stay explicit under `auto`: with
-        // dt nu / h^2 >> 1 the lagged no-slip wall velocity biases the implicit solution next
-        // to walls (Morris channel: 6.5% at dt nu / h^2 = 26, 0.46% at 5).
-        plan.implicit_viscosity = n.viscous_coef * h * h / nu_max < n.cfl * h / c0;
-    }
+    let plan = ModelPlan::for_scene(
+        scene,
+        StepLimits {
+            viscous: if nu_max > 0.0 {
+                n.viscous_coef * h * h / nu_max
+            } else {
+                f64::INFINITY
+            },
+            acoustic: n.cfl * h / c0,
+        },
+    );
     if plan.implicit_viscosity {
         let entries = implicit_viscosity::entries_estimate(
             fluid.len() as u64,
@@ -303,10 +306,11 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
         bodies,
         exclusions,
     };
-    if n.shifting == Shifting::Auto {
+    let plan = sim.plan.clone().with_free_surface(scene, || {
         sim.fluid_grid.rebuild(&sim.fluid.pos);
-        sim.plan.shifting = sim.least_fill() < ON_SURFACE;
-    }
+        sim.least_fill()
+    });
+    sim.plan = plan;
     sim.prime();
     Ok(sim)
 }

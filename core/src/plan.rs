@@ -1,6 +1,9 @@
-//! The model plan: which terms a scene needs, decided once at build time. Passes that a scene
-//! does not need are not run at all.
+//! The model plan: which terms a scene needs, decided once at build time, `auto` choices
+//! included. Passes that a scene does not need are not run at all, and each pass takes its
+//! variant from the plan's own methods (`continuity_diffusion`, `momentum_laminar`, ...), so
+//! no other module re-derives a choice from the flags.
 
+use crate::physics::{continuity, momentum};
 use crate::scene::{BodyMotion, PressureScheme, Scene, Shifting, ViscousSolver, WallModel};
 use serde::Serialize;
 use std::fmt;
@@ -27,13 +30,15 @@ pub struct ModelPlan {
     pub phases: usize,
     /// Strain-rate pass and Bingham effective viscosity: some material is Bingham.
     pub bingham: bool,
-    /// Laminar viscosity by the implicit (backward Euler) step instead of in the momentum sum.
-    /// `for_scene` sets it for `ViscousSolver::Implicit`; the builder decides `Auto`.
+    /// Laminar viscosity by the implicit (backward Euler) step instead of in the momentum sum:
+    /// `ViscousSolver::Implicit`, or `Auto` for a Bingham scene whose explicit viscous dt limit
+    /// is below the acoustic one (`for_scene`).
     pub implicit_viscosity: bool,
     /// Harmonic mean of the two viscosities in the laminar term for pairs of two materials.
     pub harmonic_viscosity: bool,
     /// Particle shifting (Lind et al. 2012) along the concentration gradient. `for_scene` sets
-    /// it for `Shifting::On`; the builder decides `Auto` from the initial free surface.
+    /// it for `Shifting::On`; `Auto` is decided from the initial free surface once the
+    /// particles are placed (`with_free_surface`).
     pub shifting: bool,
     /// Periodic axes.
     pub periodic: Vec<bool>,
@@ -42,12 +47,32 @@ pub struct ModelPlan {
     pub bodies: Vec<String>,
 }
 
+/// The time-step limits an `auto` viscous solver is decided from (s).
+#[derive(Clone, Copy, Debug)]
+pub struct StepLimits {
+    /// The explicit viscous limit C_v h^2 / nu_max (infinite without viscosity).
+    pub viscous: f64,
+    /// The acoustic limit C_cfl h / c0.
+    pub acoustic: f64,
+}
+
 impl ModelPlan {
-    /// Derives the plan from a scene.
-    pub fn for_scene(scene: &Scene) -> Self {
+    /// Derives the plan from a scene. Under `set viscosity auto` a Bingham scene gets the
+    /// implicit viscous step when its explicit viscous limit is below the acoustic one: then
+    /// the soil's viscosity cap, not the sound speed, would set dt. Newtonian scenes stay
+    /// explicit under `auto`: with dt nu / h^2 >> 1 the lagged no-slip wall velocity biases the
+    /// implicit solution next to walls (Morris channel: 6.5% at dt nu / h^2 = 26, 0.46% at 5).
+    pub fn for_scene(scene: &Scene, limits: StepLimits) -> Self {
         let riemann = scene.numerics.pressure_scheme == PressureScheme::Riemann;
+        let viscous = scene.fluids.iter().any(|f| f.viscosity > 0.0);
+        let bingham = scene.fluids.iter().any(|f| f.bingham.is_some());
+        let implicit_viscosity = match scene.numerics.viscous_solver {
+            ViscousSolver::Implicit => viscous,
+            ViscousSolver::Explicit => false,
+            ViscousSolver::Auto => bingham && limits.viscous < limits.acoustic,
+        };
         ModelPlan {
-            laminar_viscosity: scene.fluids.iter().any(|f| f.viscosity > 0.0),
+            laminar_viscosity: viscous,
             artificial_viscosity: !riemann && scene.numerics.artificial_viscosity > 0.0,
             density_diffusion: !riemann && scene.numerics.delta > 0.0,
             riemann,
@@ -56,9 +81,8 @@ impl ModelPlan {
                 || !scene.bodies.is_empty(),
             wall_model: scene.numerics.wall_model,
             phases: scene.fluids.len(),
-            bingham: scene.fluids.iter().any(|f| f.bingham.is_some()),
-            implicit_viscosity: scene.fluids.iter().any(|f| f.viscosity > 0.0)
-                && scene.numerics.viscous_solver == ViscousSolver::Implicit,
+            bingham,
+            implicit_viscosity,
             harmonic_viscosity: scene.fluids.len() > 1,
             shifting: scene.numerics.shifting == Shifting::On,
             periodic: scene.periodic.clone(),
@@ -77,9 +101,74 @@ impl ModelPlan {
         }
     }
 
+    /// Decides `set shifting auto` from the smallest kernel fill of the placed particles
+    /// (`physics::shifting::least_fill`): shifting runs when the fluid has a free surface.
+    pub fn with_free_surface(mut self, scene: &Scene, least_fill: impl FnOnce() -> f64) -> Self {
+        if scene.numerics.shifting == Shifting::Auto {
+            self.shifting = least_fill() < crate::physics::shifting::ON_SURFACE;
+        }
+        self
+    }
+
     /// True when the dummy-wall extrapolation pass runs.
     pub fn dummy_walls(&self) -> bool {
         self.walls && self.wall_model == WallModel::Dummy
+    }
+
+    /// The laminar term is summed explicitly in the momentum pass (not by the implicit step).
+    pub fn explicit_laminar(&self) -> bool {
+        self.laminar_viscosity && !self.implicit_viscosity
+    }
+
+    /// The explicit viscous dt limit applies.
+    pub fn viscous_dt_limit(&self) -> bool {
+        self.explicit_laminar()
+    }
+
+    /// The continuity pass's density diffusion (`continuity::NO_DIFFUSION`, `DELTA_SPH`,
+    /// `RIEMANN`).
+    pub fn continuity_diffusion(&self) -> u8 {
+        if self.riemann {
+            continuity::RIEMANN
+        } else if self.density_diffusion {
+            continuity::DELTA_SPH
+        } else {
+            continuity::NO_DIFFUSION
+        }
+    }
+
+    /// The momentum pass's pressure scheme (`momentum::PLAIN`, `ARTIFICIAL`, `RIEMANN`).
+    pub fn momentum_scheme(&self) -> u8 {
+        if self.riemann {
+            momentum::RIEMANN
+        } else if self.artificial_viscosity {
+            momentum::ARTIFICIAL
+        } else {
+            momentum::PLAIN
+        }
+    }
+
+    /// The laminar mode of the viscous sums: 0 none, 1 mu_a + mu_b, 2 the harmonic mean
+    /// across materials. The momentum pass takes it only when the term is explicit
+    /// (`momentum_laminar`); the implicit step takes it whenever it runs.
+    pub fn laminar_mode(&self) -> u8 {
+        if !self.laminar_viscosity && !self.implicit_viscosity {
+            0
+        } else if self.harmonic_viscosity {
+            2
+        } else {
+            1
+        }
+    }
+
+    /// The momentum pass's laminar mode: `laminar_mode`, or 0 when the implicit step owns
+    /// the term.
+    pub fn momentum_laminar(&self) -> u8 {
+        if self.explicit_laminar() {
+            self.laminar_mode()
+        } else {
+            0
+        }
     }
 }
 

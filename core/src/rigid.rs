@@ -552,6 +552,48 @@ impl Body {
         }
     }
 
+    /// Takes a force and torque that acted over the whole step `dt` (the implicit viscous
+    /// step's reaction) as an impulse on the velocities, and adds them to the reported force
+    /// and torque. A sliding body takes the part along its direction; it does not start from
+    /// rest unless its drive with this force passes friction, and a drag does not reverse it.
+    /// A prescribed body's motion does not change.
+    pub fn take_impulse(&mut self, force: Vector3<f64>, torque: Vector3<f64>, dt: f64) {
+        self.force += force;
+        self.torque += torque;
+        match &self.motion {
+            BodyMotion::Sliding { .. } => {
+                if self.stopped {
+                    return;
+                }
+                let along = force.dot(&self.direction) / self.mass;
+                let v = self.speed;
+                let w = v + along * dt;
+                self.speed = if v == 0.0 {
+                    let drive = self.drive + along;
+                    if drive.abs() <= self.friction { 0.0 } else { w }
+                } else if w * v < 0.0 {
+                    0.0
+                } else {
+                    w
+                };
+                self.velocity = self.direction * self.speed;
+            }
+            BodyMotion::Prescribed { .. } => {}
+            BodyMotion::Free => {
+                self.velocity += force * (dt / self.mass);
+                let i_world = self.rotation * self.inertia * self.rotation.transpose();
+                self.omega += if self.planar {
+                    let izz = i_world[(2, 2)];
+                    Vector3::new(0.0, 0.0, if izz > 0.0 { torque.z * dt / izz } else { 0.0 })
+                } else {
+                    i_world
+                        .try_inverse()
+                        .map_or(Vector3::zeros(), |inv| inv * torque * dt)
+                };
+            }
+        }
+    }
+
     /// Half kick: velocities advanced by `half` s with the current accelerations; a
     /// prescribed body takes its law's velocity at `time`.
     pub fn kick(&mut self, half: f64, time: f64) {
@@ -855,6 +897,40 @@ mod tests {
             b.kick(0.5 * dt, t);
         }
         assert!(b.stopped && (b.displacement - 0.1).abs() < 1e-12 && b.speed == 0.0);
+    }
+
+    #[test]
+    fn a_sliding_body_takes_an_impulse_within_its_friction_law() {
+        let motion = BodyMotion::Sliding {
+            direction: vec![1.0, -1.0],
+            friction: 1.5,
+            stop_after: None,
+        };
+        let tri = RegionShape::Polygon(vec![[0.0, 1.0], [0.5, 1.0], [0.5, 0.5]]);
+        let (mut b, _) = Body::new(
+            &spec(tri, motion),
+            &big(2),
+            0.02,
+            0.06,
+            0,
+            Vector3::y(),
+            &|_| true,
+        );
+        let g = Vector3::new(0.0, -9.81, 0.0);
+        let t = b.direction;
+        // Held by friction: a push below the friction margin does not start it.
+        b.accelerate(Vector3::zeros(), Vector3::zeros(), g, 0.0);
+        let margin = b.friction - b.drive;
+        b.take_impulse(t * (0.5 * margin * b.mass), Vector3::zeros(), 0.01);
+        assert_eq!(b.speed, 0.0);
+        // A push past it does, by force dt / mass.
+        b.take_impulse(t * (2.0 * margin * b.mass), Vector3::zeros(), 0.01);
+        assert!((b.speed - 2.0 * margin * 0.01).abs() < 1e-12, "{}", b.speed);
+        // A drag larger than the body's momentum brings it to rest, not backwards; the
+        // reported force sums the three.
+        b.take_impulse(t * (-10.0 * margin * b.mass), Vector3::zeros(), 0.01);
+        assert_eq!(b.speed, 0.0);
+        assert!((b.force - t * (-7.5 * margin * b.mass)).norm() < 1e-9 * b.mass);
     }
 
     #[test]

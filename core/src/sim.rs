@@ -264,7 +264,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             } else {
                 f64::INFINITY
             },
-            viscous: if self.params.nu_max > 0.0 && !self.plan.implicit_viscosity {
+            viscous: if self.params.nu_max > 0.0 && self.plan.viscous_dt_limit() {
                 cv * h * h / self.params.nu_max
             } else {
                 f64::INFINITY
@@ -360,6 +360,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         }
         if self.plan.implicit_viscosity {
             self.with_kernel(|s, k| k.implicit_viscosity(s, dt_f));
+            if !self.bodies.is_empty() {
+                self.with_kernel(|s, k| k.implicit_body_reaction(s, dt_f));
+            }
         }
         self.time += dt_f;
         self.steps += 1;
@@ -504,6 +507,7 @@ trait KernelDispatch<T: Real, const D: usize> {
     fn momentum(&self, s: &mut Simulation<T, D>);
     fn implicit_viscosity(&self, s: &mut Simulation<T, D>, dt: f64);
     fn body_forces(&self, s: &mut Simulation<T, D>, time: f64);
+    fn implicit_body_reaction(&self, s: &mut Simulation<T, D>, dt: f64);
 }
 
 struct Dispatch<K>(K);
@@ -538,13 +542,7 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
         let (out, sh) = (&mut drho, &mut shift);
         let (inner, contact) = (s.inner(), s.contact());
         let p = &s.plan;
-        let diffusion = if p.riemann {
-            continuity::RIEMANN
-        } else if p.density_diffusion {
-            continuity::DELTA_SPH
-        } else {
-            continuity::NO_DIFFUSION
-        };
+        let diffusion = p.continuity_diffusion();
         const_dispatch!(continuity::run::<T, K, D>[
             diffusion => [continuity::NO_DIFFUSION, continuity::DELTA_SPH, continuity::RIEMANN],
             p.dummy_walls() => [false, true],
@@ -611,22 +609,7 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
         let out = &mut acc;
         let (inner, contact) = (s.inner(), s.contact());
         let p = &s.plan;
-        // With implicit viscosity the laminar term is the implicit step's, not this pass's.
-        let laminar: u8 = match (
-            p.laminar_viscosity && !p.implicit_viscosity,
-            p.harmonic_viscosity,
-        ) {
-            (false, _) => 0,
-            (true, false) => 1,
-            (true, true) => 2,
-        };
-        let scheme = if p.riemann {
-            momentum::RIEMANN
-        } else if p.artificial_viscosity {
-            momentum::ARTIFICIAL
-        } else {
-            momentum::PLAIN
-        };
+        let (laminar, scheme) = (p.momentum_laminar(), p.momentum_scheme());
         const_dispatch!(momentum::run::<T, K, D>[
             laminar => [0, 1, 2],
             scheme => [momentum::PLAIN, momentum::ARTIFICIAL, momentum::RIEMANN],
@@ -639,7 +622,7 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
         let eps2 = T::of(s.params.resolution.eps2());
         let mut stats = std::mem::take(&mut s.viscous_stats);
         let (inner, contact) = (s.inner(), s.contact());
-        let mode: u8 = if s.plan.harmonic_viscosity { 2 } else { 1 };
+        let mode = s.plan.laminar_mode();
         let vel = const_dispatch!(implicit_viscosity::solve::<T, K, D>[mode => [1, 2]](
             &self.0, eps2, dt, inner, contact, &mut stats
         ));
@@ -648,7 +631,8 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
     }
 
     /// Fluid force and torque on every body, summed over its particles in index order (f64),
-    /// then the body's accelerations.
+    /// then the body's accelerations. With implicit viscosity the viscous reaction is not in
+    /// this sum: `implicit_body_reaction` gives it after the implicit step.
     fn body_forces(&self, s: &mut Simulation<T, D>, time: f64) {
         let consts = BodyForceConsts {
             eps2: T::of(s.params.resolution.eps2()),
@@ -662,29 +646,66 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
                 0.0
             }
         });
-        let mut bodies = std::mem::take(&mut s.bodies);
-        let inner = s.inner();
-        let walls = wall_view(&s.walls);
-        let (laminar, dummy) = (s.plan.laminar_viscosity, s.plan.dummy_walls());
-        for b in &mut bodies {
-            let range = b.first..b.first + b.len();
-            let mut out = vec![Vector::<T, D>::zeros(); b.len()];
-            let k = &self.0;
-            const_dispatch!(body_force::run::<T, K, D>[
-                laminar => [false, true],
-                dummy => [false, true]
-            ](k, &consts, inner, walls, range, &mut out));
-            let mut force = Vector3::zeros();
-            let mut torque = Vector3::zeros();
-            for (kk, f) in out.iter().enumerate() {
-                let f = Vector3::from_fn(|d, _| if d < D { f[d].to_f64() } else { 0.0 });
-                let r = b.rotation * b.local[kk];
-                force += f;
-                torque += r.cross(&f);
-            }
+        let (laminar, dummy) = (s.plan.explicit_laminar(), s.plan.dummy_walls());
+        let loads = self.body_loads(s, &consts, laminar, dummy);
+        for (b, (force, torque)) in s.bodies.iter_mut().zip(loads) {
             b.accelerate(force, torque, gravity, time);
         }
-        s.bodies = bodies;
+    }
+
+    /// The reaction of the implicit viscous step on every body: the no-slip laminar term at the
+    /// velocities the step produced, the term the fluid felt from the body's particles over
+    /// the step, taken by the bodies as an impulse (force times dt).
+    fn implicit_body_reaction(&self, s: &mut Simulation<T, D>, dt: f64) {
+        // Only the laminar term: no pressure, no repulsion (strength zero).
+        let consts = BodyForceConsts {
+            eps2: T::of(s.params.resolution.eps2()),
+            repulsion: T::zero(),
+            r0: s.params.repulsion_range,
+        };
+        let loads = self.body_loads(s, &consts, true, false);
+        for (b, (force, torque)) in s.bodies.iter_mut().zip(loads) {
+            b.take_impulse(force, torque, dt);
+        }
+    }
+}
+
+impl<K> Dispatch<K> {
+    /// Force and torque (about the centre of mass) of the fluid on each body from the contact
+    /// terms chosen by `laminar` and `dummy`, summed over the body's particles in index order.
+    fn body_loads<T: Real, const D: usize>(
+        &self,
+        s: &Simulation<T, D>,
+        consts: &BodyForceConsts<T>,
+        laminar: bool,
+        dummy: bool,
+    ) -> Vec<(Vector3<f64>, Vector3<f64>)>
+    where
+        K: Kernel<T>,
+    {
+        let inner = s.inner();
+        let walls = wall_view(&s.walls);
+        let k = &self.0;
+        s.bodies
+            .iter()
+            .map(|b| {
+                let range = b.first..b.first + b.len();
+                let mut out = vec![Vector::<T, D>::zeros(); b.len()];
+                const_dispatch!(body_force::run::<T, K, D>[
+                    laminar => [false, true],
+                    dummy => [false, true]
+                ](k, consts, inner, walls, range, &mut out));
+                let mut force = Vector3::zeros();
+                let mut torque = Vector3::zeros();
+                for (kk, f) in out.iter().enumerate() {
+                    let f = Vector3::from_fn(|d, _| if d < D { f[d].to_f64() } else { 0.0 });
+                    let r = b.rotation * b.local[kk];
+                    force += f;
+                    torque += r.cross(&f);
+                }
+                (force, torque)
+            })
+            .collect()
     }
 }
 

@@ -7,6 +7,7 @@
 
 mod arrest;
 mod bingham;
+mod body_viscous;
 mod buchner;
 mod bundled;
 mod dam_break;
