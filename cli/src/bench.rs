@@ -4,7 +4,7 @@
 
 use crate::Precision;
 use crate::solve::{SolveError, solve};
-use slidewave_core::cases::benchmark_dam_break;
+use slidewave_cases::benchmark_dam_break;
 use slidewave_core::runner::RunOptions;
 use std::path::Path;
 use std::process::ExitCode;

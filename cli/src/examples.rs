@@ -4,7 +4,7 @@ use crate::Precision;
 use crate::progress::Reporter;
 use crate::solve::{report_outcome, solve};
 use clap::ValueEnum;
-use slidewave_core::cases;
+use slidewave_cases as cases;
 use slidewave_core::runner::RunOptions;
 use std::path::Path;
 use std::process::ExitCode;

@@ -361,29 +361,53 @@ fn wall_normal<const D: usize>(solid: &[Wall], p: &Vector<f64, D>, dp: f64) -> V
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::cases::hydrostatic_tank;
-    use crate::scene::DomainWall;
+    use crate::scene::{
+        Aabb, DomainWall, FluidMaterial, FluidRegion, Numerics, OutputSettings, RegionShape,
+    };
 
     /// Every layer of a domain wall, the outer ones too, takes the normal of the face the
     /// water sees; a corner particle takes one of the two.
     #[test]
     fn domain_wall_particles_point_into_the_tank() {
-        let mut scene = hydrostatic_tank(2, 0.05, 1.0, 0.5, 0.1);
-        scene.walls.clear();
-        scene.domain_walls = vec![
-            DomainWall {
-                axis: 0,
-                upper: false,
-            },
-            DomainWall {
-                axis: 0,
-                upper: true,
-            },
-            DomainWall {
-                axis: 1,
-                upper: false,
-            },
-        ];
+        // Still water 0.5 m deep in a tank 1 m wide, walls on three sides of the domain.
+        let scene = Scene {
+            name: "tank".into(),
+            dimension: 2,
+            spacing: 0.05,
+            duration: 0.1,
+            gravity: vec![0.0, -9.81],
+            domain: Aabb::new(&[0.0, 0.0], &[1.0, 1.0]),
+            periodic: vec![false, false],
+            pressure_gradient: Vec::new(),
+            fluids: vec![FluidMaterial {
+                name: "water".into(),
+                density: 1000.0,
+                viscosity: 1e-3,
+                bingham: None,
+            }],
+            regions: vec![FluidRegion {
+                material: 0,
+                shape: RegionShape::BelowLevel(0.5),
+            }],
+            domain_walls: vec![
+                DomainWall {
+                    axis: 0,
+                    upper: false,
+                },
+                DomainWall {
+                    axis: 0,
+                    upper: true,
+                },
+                DomainWall {
+                    axis: 1,
+                    upper: false,
+                },
+            ],
+            walls: Vec::new(),
+            bodies: Vec::new(),
+            numerics: Numerics::default(),
+            output: OutputSettings::default(),
+        };
         let sim = build::<f64, 2>(&scene).expect("builds");
         let (w, h) = (scene.domain.max[0], scene.domain.max[1]);
         let mut seen = [0usize; 3];

@@ -6,7 +6,6 @@
 //! VTK snapshots and `run.json`.
 
 pub mod build;
-pub mod cases;
 pub mod eos;
 pub mod exclusion;
 pub mod gauges;

@@ -23,7 +23,7 @@
 //! water's small motions. Thick layer: surface moved 0.134 m (33 dp), speed 0.0695 m/s (-6.8%).
 //! CG: 6 (f64) and 19 (f32) iterations per solve on average for the thin layer.
 
-use slidewave_core::cases::BinghamIncline;
+use slidewave_cases::BinghamIncline;
 use slidewave_core::{Real, build};
 use slidewave_tests::advance;
 

@@ -27,7 +27,7 @@
 //! / mu_p is linear in |y|; a line fitted to the particles sheared at more than 20% of the
 //! wall rate is extrapolated to gamma_dot = 0.
 
-use slidewave_core::cases::BinghamPoiseuille;
+use slidewave_cases::BinghamPoiseuille;
 use slidewave_core::scene::ViscousSolver;
 use slidewave_core::{Real, build};
 use slidewave_tests::advance;

@@ -16,7 +16,7 @@
 //!   2.8e-3 at 1 s (1.0e-3 to 2.8e-3 between 0.25 s and 2 s; 1.5e-3 before the fix, so this
 //!   case does not tell the two apart, the momentum check does); the bound is 5e-3.
 
-use slidewave_core::cases::Poiseuille;
+use slidewave_cases::Poiseuille;
 use slidewave_core::scene::{
     Aabb, BodyMotion, PrescribedLaw, RegionShape, RigidBody, ViscousSolver,
 };
@@ -113,7 +113,7 @@ fn momentum<T: Real>(sim: &slidewave_core::Simulation<T, 2>) -> [f64; 2] {
 /// velocities before it; the drift of that is printed by `momentum_drift`).
 fn momentum_drift<T: Real>(solver: ViscousSolver) -> f64 {
     let (size, dp, nu) = (0.1, 0.005, 1e-2);
-    let mut scene = slidewave_core::cases::hydrostatic_tank(2, dp, size, size, 0.1);
+    let mut scene = slidewave_cases::hydrostatic_tank(2, dp, size, size, 0.1);
     scene.name = format!("coasting-disc-{solver:?}").to_lowercase();
     scene.domain = Aabb::new(&[0.0, 0.0], &[size, size]);
     scene.periodic = vec![true, true];

@@ -13,7 +13,7 @@
 //! test that states the gap; the default suite checks the front speed against the experiment
 //! and the front position against the other codes' figure.
 
-use slidewave_core::cases::{benchmark_dam_break, dam_break_2d, dam_break_3d};
+use slidewave_cases::{benchmark_dam_break, dam_break_2d, dam_break_3d};
 use slidewave_core::{Real, build};
 use slidewave_tests::{FrontPoint, advance, front, martin_moyce};
 

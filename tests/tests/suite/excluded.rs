@@ -12,7 +12,7 @@ use slidewave_tests::assert_bitwise_equal;
 /// A still pool whose 20 highest particles are moved above the domain's top (more than a
 /// spacing beyond it), as a splash would be.
 fn splashed_tank<T: Real>(max_excluded: f64) -> (Scene, Simulation<T, 2>, usize) {
-    let mut scene = slidewave_core::cases::hydrostatic_tank(2, 0.02, 0.6, 0.2, 0.05);
+    let mut scene = slidewave_cases::hydrostatic_tank(2, 0.02, 0.6, 0.2, 0.05);
     scene.numerics.max_excluded = max_excluded;
     let mut sim = build::<T, 2>(&scene).expect("builds");
     let top = scene.domain.max[1] + scene.spacing;
@@ -170,7 +170,7 @@ fn the_excluded_mass_limit_stops_the_run_f32() {
 }
 
 fn nan_stops<T: Real>() {
-    let scene = slidewave_core::cases::hydrostatic_tank(2, 0.02, 0.4, 0.2, 0.05);
+    let scene = slidewave_cases::hydrostatic_tank(2, 0.02, 0.4, 0.2, 0.05);
     let mut sim: Simulation<T, 2> = build::<T, 2>(&scene).expect("builds");
     let id = sim.fluid.id[7];
     sim.fluid.vel[7][0] = T::of(f64::NAN);
@@ -200,7 +200,7 @@ fn a_nan_still_stops_the_run_at_once_f32() {
 /// with the same states.
 fn removal_is_thread_independent<T: Real>() {
     let thrown = |threads: usize| {
-        let scene = slidewave_core::cases::hydrostatic_tank(2, 0.01, 2.0, 0.3, 0.12);
+        let scene = slidewave_cases::hydrostatic_tank(2, 0.01, 2.0, 0.3, 0.12);
         let mut sim = build::<T, 2>(&scene).expect("builds");
         for i in 0..sim.fluid.len() {
             let x = sim.fluid.pos[i];

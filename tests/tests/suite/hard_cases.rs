@@ -12,7 +12,7 @@
 //! The default suite runs them at 0.04 m (25 particles across the column's width); the
 //! ignored `_fine` tests run the dam break at 0.02 m and 0.01 m, as the table asks.
 
-use slidewave_core::cases::dam_break_2d;
+use slidewave_cases::dam_break_2d;
 use slidewave_core::scene::{Aabb, RegionShape, Scene, Wall};
 use slidewave_core::{Real, build};
 use slidewave_tests::{advance, energy};

@@ -14,7 +14,7 @@
 //! pressure, the surface at a wall sank by 0.20-0.23 spacings within 0.4 s and the 3D tank
 //! sloshed; now it moves by under 0.03 spacings (numbers at `assert_level`).
 
-use slidewave_core::cases::hydrostatic_tank;
+use slidewave_cases::hydrostatic_tank;
 use slidewave_core::gauges::surface_elevation;
 use slidewave_core::{Real, build};
 use slidewave_tests::advance;

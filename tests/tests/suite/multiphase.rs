@@ -8,7 +8,7 @@
 //! but its slope changes over 2h): measured +7.5% (water row) and -1.7% (soil row) against
 //! the layered profile at their own depths; printed, not asserted.
 
-use slidewave_core::cases::hydrostatic_tank;
+use slidewave_cases::hydrostatic_tank;
 use slidewave_core::scene::{Aabb, Bingham, FluidMaterial, FluidRegion, RegionShape};
 use slidewave_core::{Real, build};
 use slidewave_tests::advance;

@@ -1,7 +1,7 @@
 //! Start-up plane Poiseuille flow (Morris, Fox & Zhu 1997), periodic in x, no-slip walls,
 //! against the series solution of ANALYTICAL.md section 2.
 
-use slidewave_core::cases::Poiseuille;
+use slidewave_cases::Poiseuille;
 use slidewave_core::scene::Shifting;
 use slidewave_core::{Real, build};
 use slidewave_tests::advance;

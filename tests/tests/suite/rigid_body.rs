@@ -4,9 +4,9 @@
 //! cylinder (2D disc) and Cm = 1/2 for a sphere (ideal-flow added mass; ANALYTICAL.md section 4
 //! with the slope at 90 degrees and no drag at the start).
 
+use slidewave_cases::hydrostatic_tank;
 use slidewave_core::Real;
 use slidewave_core::build;
-use slidewave_core::cases::hydrostatic_tank;
 use slidewave_core::scene::{BodyMotion, RegionShape, RigidBody, Scene};
 use slidewave_tests::advance;
 

@@ -2,7 +2,7 @@
 //! dam-break scenario reproduces the core's dam break, still water over a slope stays at rest,
 //! the free-surface gauge finds still water's level, and gauges/profiles reach their CSVs.
 
-use slidewave_core::cases::dam_break_2d;
+use slidewave_cases::dam_break_2d;
 use slidewave_core::gauges::surface_elevation;
 use slidewave_core::runner::{RunOptions, run};
 use slidewave_core::{Scene, build};

@@ -1,6 +1,6 @@
 //! Results are bitwise identical for 1 and 2 threads (gather loops, fixed neighbour order).
 
-use slidewave_core::cases::{benchmark_dam_break, dam_break_3d};
+use slidewave_cases::{benchmark_dam_break, dam_break_3d};
 use slidewave_core::{Real, Scene, Simulation, build};
 use slidewave_tests::assert_bitwise_equal;
 

@@ -4,7 +4,7 @@
 //! Needs `python3 -m pip install meshio numpy`. When meshio is missing the test says so and
 //! passes, unless SLIDEWAVE_REQUIRE_MESHIO=1 (CI sets it), when it fails.
 
-use slidewave_core::cases::dam_break_2d;
+use slidewave_cases::dam_break_2d;
 use slidewave_core::runner::{RunOptions, run};
 use slidewave_core::{Real, build};
 use std::path::Path;

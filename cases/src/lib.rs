@@ -1,8 +1,11 @@
-//! Standard scenes built in code: the benchmark dam break (a 1 m x 2 m column in a 4 m x 3 m tank), the Martin &
-//! Moyce column, a hydrostatic tank, start-up plane Poiseuille flow and a 3D dam break. Tests,
-//! benchmarks and the command line's examples use these; scenario files describe the same.
+//! Standard scenes built in code, and the analytical solutions they are checked against: the
+//! benchmark dam break (a 1 m x 2 m column in a 4 m x 3 m tank), the Martin & Moyce column, a
+//! hydrostatic tank, start-up plane Poiseuille flow (Morris, Fox & Zhu 1997), Bingham plane
+//! Poiseuille flow, a Bingham layer on an incline and a 3D dam break. The command line's
+//! `example` and `bench` and the tests use these; scenario files describe the same. They live
+//! outside the core so that its public API is the solver's alone.
 
-use crate::scene::{
+use slidewave_core::scene::{
     Aabb, FluidMaterial, FluidRegion, Numerics, OutputSettings, RegionShape, Scene, Wall,
 };
 
@@ -269,7 +272,7 @@ impl BinghamPoiseuille {
     /// what the discrete model should converge to; `plug_velocity` is the ideal Bingham limit
     /// m -> infinity, which the regularised law misses by about tau_y / (G h m) relative.
     pub fn regularised_centre_velocity(&self) -> f64 {
-        let law = crate::physics::strain_rate::BinghamParams::<f64> {
+        let law = slidewave_core::physics::strain_rate::BinghamParams::<f64> {
             eta: self.mu,
             tau_y: self.tau_y,
             m: self.m,
@@ -317,7 +320,7 @@ impl BinghamPoiseuille {
         .scene(across, 16, duration);
         s.name = "bingham-poiseuille-2d".into();
         s.fluids[0].name = "soil".into();
-        s.fluids[0].bingham = Some(crate::scene::Bingham {
+        s.fluids[0].bingham = Some(slidewave_core::scene::Bingham {
             yield_stress: self.tau_y,
             regularisation: self.m,
             max_viscosity: self.eta_max,
@@ -392,7 +395,7 @@ impl BinghamIncline {
                     name: "soil".into(),
                     density: self.rho_soil,
                     viscosity: self.eta,
-                    bingham: Some(crate::scene::Bingham {
+                    bingham: Some(slidewave_core::scene::Bingham {
                         yield_stress: self.tau_y,
                         regularisation: self.m,
                         max_viscosity: self.eta_max,
@@ -413,7 +416,7 @@ impl BinghamIncline {
             walls: vec![Wall::Box(Aabb::new(&[-lx, -4.0 * dp], &[2.0 * lx, 0.0]))],
             bodies: Vec::new(),
             numerics: Numerics {
-                viscous_solver: crate::scene::ViscousSolver::Implicit,
+                viscous_solver: slidewave_core::scene::ViscousSolver::Implicit,
                 ..Numerics::default()
             },
             output: OutputSettings::default(),
