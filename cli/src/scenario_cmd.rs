@@ -189,7 +189,7 @@ fn summary<T: Real, const D: usize>(scene: &Scene) -> Result<String, String> {
             b.volume,
             if D == 2 { "2" } else { "3" },
             (0..D)
-                .map(|d| (b.centre[d] * 1e4).round() / 1e4)
+                .map(|d| (b.state.centre[d] * 1e4).round() / 1e4)
                 .collect::<Vec<_>>()
         );
     }

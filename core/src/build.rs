@@ -1,6 +1,7 @@
 //! `build::<T, D>(&Scene)`: validates the scene, places particles, resolves parameters,
 //! derives the model plan and primes the first accelerations.
 
+use crate::bodies::Body;
 use crate::eos::{Tait, hydrostatic_density};
 use crate::exclusion::Exclusions;
 use crate::geometry::{place_fluid, place_walls, wall_distance};
@@ -11,7 +12,6 @@ use crate::physics::shifting::{MAX_SHIFT, Shift};
 use crate::physics::strain_rate::BinghamParams;
 use crate::plan::{ModelPlan, StepLimits};
 use crate::real::{Real, Vector, vector_from};
-use crate::rigid::Body;
 use crate::scene::{Scene, SceneError, Wall, WallModel};
 use crate::sim::{Params, Simulation};
 use crate::timestep::{DtLimit, DtStats};
@@ -180,7 +180,7 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
         vel_visc: vec![Vector::zeros(); nw],
         normal,
     };
-    // Keel particles act by the repulsive backstop alone (`rigid::keel_points`): without mass
+    // Keel particles act by the repulsive backstop alone (`bodies` module, `shell::keel_points`): without mass
     // and volume they drop out of every pressure, viscous and continuity sum.
     for body in &bodies {
         let end = body.first + body.len();

@@ -4,6 +4,7 @@
 
 use crate::real::Vector;
 use crate::scene::{Aabb, RegionShape, Scene, Wall};
+use crate::shapes::for_lattice_in;
 use std::collections::HashSet;
 
 /// A placed fluid particle: position, material, and what lies above it at rest (for the
@@ -82,36 +83,6 @@ fn polyline_distance(pts: &[[f64; 2]], x: f64, y: f64) -> f64 {
 /// Lattice coordinate of index `i`.
 fn lattice(i: i64, dp: f64) -> f64 {
     (i as f64 + 0.5) * dp
-}
-
-/// Calls `f` with every lattice index vector whose point lies in `[min, max]`.
-pub(crate) fn for_lattice_in<const D: usize>(
-    min: &[f64],
-    max: &[f64],
-    dp: f64,
-    mut f: impl FnMut([i64; D]),
-) {
-    let lo: [i64; D] = std::array::from_fn(|d| (min[d] / dp - 0.5).ceil() as i64);
-    let hi: [i64; D] = std::array::from_fn(|d| (max[d] / dp - 0.5).floor() as i64);
-    if (0..D).any(|d| hi[d] < lo[d]) {
-        return;
-    }
-    let mut idx = lo;
-    loop {
-        f(idx);
-        let mut d = 0;
-        loop {
-            idx[d] += 1;
-            if idx[d] <= hi[d] {
-                break;
-            }
-            idx[d] = lo[d];
-            d += 1;
-            if d == D {
-                return;
-            }
-        }
-    }
 }
 
 fn point_of<const D: usize>(idx: [i64; D], dp: f64) -> Vector<f64, D> {

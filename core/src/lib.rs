@@ -5,6 +5,7 @@
 //! [`build::build`] into a [`sim::Simulation`], which [`runner::run`] advances while writing
 //! VTK snapshots and `run.json`.
 
+pub mod bodies;
 pub mod build;
 pub mod eos;
 pub mod exclusion;
@@ -20,9 +21,9 @@ pub mod physics;
 pub mod plan;
 pub mod real;
 pub mod resolution;
-pub mod rigid;
 pub mod runner;
 pub mod scene;
+pub mod shapes;
 pub mod sim;
 pub mod timestep;
 

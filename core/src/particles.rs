@@ -104,7 +104,7 @@ impl<T: Real, const D: usize> FluidParticles<T, D> {
 }
 
 /// Wall (boundary) particles: the static walls first, then the particles of each rigid body
-/// (see `rigid::Body::first`), which move with their body.
+/// (see `bodies::Body::first`), which move with their body.
 #[derive(Clone, Debug, Default)]
 pub struct WallParticles<T: Real, const D: usize> {
     /// Positions (m).

@@ -5,50 +5,10 @@
 
 use crate::kernel::KernelKind;
 use crate::resolution::Resolution;
+use crate::shapes::clip;
+pub use crate::shapes::{Aabb, RegionShape, pitched_axes, point_in_polygon, sech_mound_height};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
-
-/// Axis-aligned box `[min, max]` (m). In 2D the vectors have two components.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Aabb {
-    /// Lower corner (m).
-    pub min: Vec<f64>,
-    /// Upper corner (m).
-    pub max: Vec<f64>,
-}
-
-impl Aabb {
-    /// Box from its two corners.
-    pub fn new(min: &[f64], max: &[f64]) -> Self {
-        Aabb {
-            min: min.to_vec(),
-            max: max.to_vec(),
-        }
-    }
-
-    /// Extent along axis `d` (m).
-    pub fn len(&self, d: usize) -> f64 {
-        self.max[d] - self.min[d]
-    }
-
-    /// Volume (m^dim; area in 2D).
-    pub fn volume(&self) -> f64 {
-        (0..self.min.len()).map(|d| self.len(d).max(0.0)).product()
-    }
-
-    /// Surface measure (perimeter in 2D, area in 3D).
-    pub fn surface(&self) -> f64 {
-        let dim = self.min.len();
-        (0..dim)
-            .map(|d| {
-                2.0 * (0..dim)
-                    .filter(|&e| e != d)
-                    .map(|e| self.len(e).max(0.0))
-                    .product::<f64>()
-            })
-            .sum()
-    }
-}
 
 /// A fluid material: Newtonian, or Bingham when `bingham` is set.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -83,232 +43,6 @@ impl Bingham {
     pub const DEFAULT_REGULARISATION: f64 = 100.0;
     /// Default viscosity cap eta_max (Pa s).
     pub const DEFAULT_MAX_VISCOSITY: f64 = 1000.0;
-}
-
-/// Where a fluid material starts. Fluid is placed on the lattice x_i = (i + 1/2) dp.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub enum RegionShape {
-    /// Everything inside the box (and the domain), outside every wall.
-    Box(Aabb),
-    /// Everything in the domain below this height of the last axis (m), outside every wall:
-    /// water above the bed and below a level.
-    BelowLevel(f64),
-    /// 2D simple polygon, vertices (x, z) in m, either orientation.
-    Polygon(Vec<[f64; 2]>),
-    /// 2D disc: centre (x, z) and radius, m.
-    Circle {
-        /// Centre (m).
-        centre: [f64; 2],
-        /// Radius (m).
-        radius: f64,
-    },
-    /// 3D ellipsoid: centre and semi-axes along x, y, z, m.
-    Ellipsoid {
-        /// Centre (m).
-        centre: [f64; 3],
-        /// Semi-axes (m).
-        semi_axes: [f64; 3],
-    },
-    /// 3D half ellipsoid: the half with local z >= 0 of an ellipsoid with semi-axes (a, b, c)
-    /// along its local x, y, z, centred at `centre` (the middle of its flat base, m), its local
-    /// x axis pitched `pitch` radians below the horizontal x axis (about y), so that a base on
-    /// a bed sloping down in +x at angle theta has pitch theta: a slide on a slope.
-    HalfEllipsoid {
-        /// Centre of the flat base (m).
-        centre: [f64; 3],
-        /// Semi-axes a, b, c (m): along the slope, across it, and the thickness.
-        semi_axes: [f64; 3],
-        /// Pitch (rad), positive turning the local x axis downward.
-        pitch: f64,
-    },
-    /// 3D quasi-Gaussian mound of Enet & Grilli (2007), the slide of NTHMP benchmark BM2: in
-    /// the local frame of [`RegionShape::HalfEllipsoid`] (x down the slope, z the bed's
-    /// upward normal, base centre at `centre`), the points with
-    /// 0 <= z <= T / (1 - eps) [sech(k_b x) sech(k_w y) - eps], k_b = 2 C / b, k_w = 2 C / w,
-    /// C = acosh(1 / eps): length b and width w at the base, thickness T in the middle.
-    SechMound {
-        /// Middle of the base, on the bed (m).
-        centre: [f64; 3],
-        /// Base length b (along the slope), base width w and thickness T (m).
-        size: [f64; 3],
-        /// The cut-off eps in (0, 1) (0.717 for the BM2 slide).
-        cutoff: f64,
-        /// Pitch (rad), positive turning the local x axis downward.
-        pitch: f64,
-    },
-    /// 3D prism: a polygon in the x-z plane extruded along y over `[y[0], y[1]]`, m.
-    ExtrudedPolygon {
-        /// Vertices (x, z) in m.
-        polygon: Vec<[f64; 2]>,
-        /// Extent along y (m).
-        y: [f64; 2],
-    },
-}
-
-impl RegionShape {
-    /// Bounding box, clipped to `domain` (needed for `BelowLevel`).
-    pub fn bounds(&self, domain: &Aabb) -> Aabb {
-        let dim = domain.min.len();
-        let poly_box = |p: &[[f64; 2]]| {
-            let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-            for q in p {
-                for d in 0..2 {
-                    lo[d] = lo[d].min(q[d]);
-                    hi[d] = hi[d].max(q[d]);
-                }
-            }
-            (lo, hi)
-        };
-        match self {
-            RegionShape::Box(b) => b.clone(),
-            RegionShape::BelowLevel(level) => {
-                let mut b = domain.clone();
-                b.max[dim - 1] = b.max[dim - 1].min(*level);
-                b
-            }
-            RegionShape::Polygon(p) => {
-                let (lo, hi) = poly_box(p);
-                Aabb::new(&lo, &hi)
-            }
-            RegionShape::Circle { centre, radius } => Aabb::new(
-                &[centre[0] - radius, centre[1] - radius],
-                &[centre[0] + radius, centre[1] + radius],
-            ),
-            RegionShape::Ellipsoid { centre, semi_axes } => Aabb::new(
-                &[0, 1, 2].map(|d| centre[d] - semi_axes[d]),
-                &[0, 1, 2].map(|d| centre[d] + semi_axes[d]),
-            ),
-            RegionShape::ExtrudedPolygon { polygon, y } => {
-                let (lo, hi) = poly_box(polygon);
-                Aabb::new(&[lo[0], y[0], lo[1]], &[hi[0], y[1], hi[1]])
-            }
-            RegionShape::HalfEllipsoid {
-                centre, semi_axes, ..
-            } => {
-                // The whole ellipsoid's bounding sphere, a safe box in any orientation.
-                let r = semi_axes.iter().copied().fold(0.0, f64::max);
-                Aabb::new(&centre.map(|c| c - r), &centre.map(|c| c + r))
-            }
-            RegionShape::SechMound { centre, size, .. } => {
-                let r = (0.5 * size[0]).max(0.5 * size[1]).max(size[2]);
-                Aabb::new(&centre.map(|c| c - r), &centre.map(|c| c + r))
-            }
-        }
-    }
-
-    /// True when the point `p` (dim components) is inside the shape (boundary included).
-    pub fn contains(&self, p: &[f64]) -> bool {
-        let dim = p.len();
-        match self {
-            RegionShape::Box(b) => (0..dim).all(|d| p[d] >= b.min[d] && p[d] <= b.max[d]),
-            RegionShape::BelowLevel(level) => p[dim - 1] <= *level,
-            RegionShape::Polygon(poly) => point_in_polygon(poly, p[0], p[1]),
-            RegionShape::Circle { centre, radius } => {
-                (p[0] - centre[0]).powi(2) + (p[1] - centre[1]).powi(2) <= radius * radius
-            }
-            RegionShape::Ellipsoid { centre, semi_axes } => {
-                (0..3)
-                    .map(|d| ((p[d] - centre[d]) / semi_axes[d]).powi(2))
-                    .sum::<f64>()
-                    <= 1.0
-            }
-            RegionShape::ExtrudedPolygon { polygon, y } => {
-                p[1] >= y[0] && p[1] <= y[1] && point_in_polygon(polygon, p[0], p[2])
-            }
-            RegionShape::HalfEllipsoid {
-                centre,
-                semi_axes,
-                pitch,
-            } => {
-                let [x, y, z] = pitched_local(p, centre, *pitch);
-                z >= 0.0
-                    && (x / semi_axes[0]).powi(2)
-                        + (y / semi_axes[1]).powi(2)
-                        + (z / semi_axes[2]).powi(2)
-                        <= 1.0
-            }
-            RegionShape::SechMound {
-                centre,
-                size,
-                cutoff,
-                pitch,
-            } => {
-                let [x, y, z] = pitched_local(p, centre, *pitch);
-                z >= 0.0 && z <= sech_mound_height(*size, *cutoff, x, y)
-            }
-        }
-    }
-
-    /// Dimension the shape is written for (None: either).
-    pub fn dimension(&self) -> Option<usize> {
-        match self {
-            RegionShape::Box(b) => Some(b.min.len()),
-            RegionShape::BelowLevel(_) => None,
-            RegionShape::Polygon(_) | RegionShape::Circle { .. } => Some(2),
-            RegionShape::Ellipsoid { .. }
-            | RegionShape::ExtrudedPolygon { .. }
-            | RegionShape::HalfEllipsoid { .. }
-            | RegionShape::SechMound { .. } => Some(3),
-        }
-    }
-}
-
-/// Local x and z axes (world x, z components; local y is world y) of a shape pitched
-/// `pitch` radians (half ellipsoid, sech mound): x down the slope, z its upward normal.
-pub fn pitched_axes(pitch: f64) -> [[f64; 3]; 2] {
-    let (s, c) = pitch.sin_cos();
-    [[c, 0.0, -s], [s, 0.0, c]]
-}
-
-/// Coordinates of the point `p` in the local frame of a shape pitched `pitch` radians with
-/// its origin at `centre` (the frame of [`pitched_axes`]).
-fn pitched_local(p: &[f64], centre: &[f64; 3], pitch: f64) -> [f64; 3] {
-    let [ex, ez] = pitched_axes(pitch);
-    let d = [p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]];
-    [
-        d[0] * ex[0] + d[2] * ex[2],
-        d[1],
-        d[0] * ez[0] + d[2] * ez[2],
-    ]
-}
-
-/// Height above the base of the mound of [`RegionShape::SechMound`] at local (x, y), m:
-/// T / (1 - eps) [sech(k_b x) sech(k_w y) - eps], or 0 outside its footprint.
-pub fn sech_mound_height(size: [f64; 3], cutoff: f64, x: f64, y: f64) -> f64 {
-    let [b, w, t] = size;
-    let c = (1.0 / cutoff).acosh();
-    let (kb, kw) = (2.0 * c / b, 2.0 * c / w);
-    let s = 1.0 / ((kb * x).cosh() * (kw * y).cosh());
-    (t / (1.0 - cutoff) * (s - cutoff)).max(0.0)
-}
-
-/// Even-odd rule point-in-polygon test (edges count as inside).
-pub fn point_in_polygon(poly: &[[f64; 2]], x: f64, y: f64) -> bool {
-    let n = poly.len();
-    if n < 3 {
-        return false;
-    }
-    let mut inside = false;
-    let mut j = n - 1;
-    for i in 0..n {
-        let (xi, yi) = (poly[i][0], poly[i][1]);
-        let (xj, yj) = (poly[j][0], poly[j][1]);
-        // On an edge: inside.
-        let cross = (xj - xi) * (y - yi) - (yj - yi) * (x - xi);
-        if cross.abs() <= 1e-12 * (1.0 + (xj - xi).abs() + (yj - yi).abs())
-            && x >= xi.min(xj) - 1e-12
-            && x <= xi.max(xj) + 1e-12
-            && y >= yi.min(yj) - 1e-12
-            && y <= yi.max(yj) + 1e-12
-        {
-            return true;
-        }
-        if (yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi {
-            inside = !inside;
-        }
-        j = i;
-    }
-    inside
 }
 
 /// A region filled with one fluid material at rest (hydrostatic when gravity has a vertical part).
@@ -1170,7 +904,7 @@ impl Scene {
             };
         }
         for b in &self.bodies {
-            total += crate::rigid::lattice_estimate(&b.shape, dim, self.spacing);
+            total += crate::shapes::lattice_estimate(&b.shape, dim, self.spacing);
         }
         if total.is_finite() {
             total.ceil().min(u64::MAX as f64) as u64
@@ -1335,45 +1069,9 @@ impl RigidBody {
     }
 }
 
-fn clip(b: &Aabb, domain: &Aabb) -> Aabb {
-    let dim = b.min.len().min(domain.min.len());
-    Aabb {
-        min: (0..dim).map(|d| b.min[d].max(domain.min[d])).collect(),
-        max: (0..dim).map(|d| b.max[d].min(domain.max[d])).collect(),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn shapes_contain_what_they_should() {
-        let tri = RegionShape::Polygon(vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]);
-        assert!(
-            tri.contains(&[0.2, 0.2]) && !tri.contains(&[0.8, 0.8]) && tri.contains(&[0.5, 0.0])
-        );
-        let c = RegionShape::Circle {
-            centre: [1.0, 1.0],
-            radius: 0.5,
-        };
-        assert!(c.contains(&[1.2, 1.2]) && !c.contains(&[1.5, 1.5]));
-        let e = RegionShape::Ellipsoid {
-            centre: [0.0; 3],
-            semi_axes: [2.0, 1.0, 0.5],
-        };
-        assert!(e.contains(&[1.9, 0.0, 0.0]) && !e.contains(&[0.0, 0.0, 0.6]));
-        let x = RegionShape::ExtrudedPolygon {
-            polygon: vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]],
-            y: [0.0, 2.0],
-        };
-        assert!(x.contains(&[0.2, 1.5, 0.2]) && !x.contains(&[0.2, 2.5, 0.2]));
-        let b = x.bounds(&Aabb::new(&[-9.0; 3], &[9.0; 3]));
-        assert_eq!(
-            (b.min.clone(), b.max.clone()),
-            (vec![0.0, 0.0, 0.0], vec![1.0, 2.0, 1.0])
-        );
-    }
 
     #[test]
     fn height_field_is_bilinear_and_its_distance_exact_for_a_plane() {

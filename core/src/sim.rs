@@ -13,6 +13,7 @@
 //! (`physics::shifting`): x^{n+1} = x^n + dt v^{n+1/2} + delta r^n, and the density its
 //! Taylor correction delta r^n . grad rho^n before the continuity pass.
 
+use crate::bodies::Body;
 use crate::eos::Tait;
 use crate::exclusion::{Excluded, Exclusions, Reason};
 use crate::grid::CellGrid;
@@ -28,7 +29,6 @@ use crate::physics::{Contact, FluidView, Inner, WallView, const_dispatch, dummy_
 use crate::plan::ModelPlan;
 use crate::real::{Real, Vector};
 use crate::resolution::{KernelVisitor, Resolution};
-use crate::rigid::Body;
 use crate::timestep::{DtCandidates, DtLimit, DtStats};
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -237,7 +237,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             .iter()
             .map(|b| {
                 let reach = b.local.iter().map(|r| r.norm()).fold(0.0, f64::max);
-                b.velocity.norm() + b.omega.norm() * reach
+                b.state.velocity.norm() + b.state.omega.norm() * reach
             })
             .fold(0.0, f64::max)
     }
@@ -699,7 +699,7 @@ impl<K> Dispatch<K> {
                 let mut torque = Vector3::zeros();
                 for (kk, f) in out.iter().enumerate() {
                     let f = Vector3::from_fn(|d, _| if d < D { f[d].to_f64() } else { 0.0 });
-                    let r = b.rotation * b.local[kk];
+                    let r = b.state.rotation * b.local[kk];
                     force += f;
                     torque += r.cross(&f);
                 }

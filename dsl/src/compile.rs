@@ -833,7 +833,7 @@ pub fn compile(src: &str, file: Pair<Rule>, opts: &CompileOptions) -> Result<Sce
         // A rigid slide may be cut by a domain face (a symmetry wall): the body keeps the
         // part inside. Its centre must be inside.
         let rigid = rigids.iter().any(|r| &r.0 == mat);
-        let (_, c, _) = slidewave_core::rigid::shape_moments(shape);
+        let (_, c, _) = slidewave_core::shapes::shape_moments(shape);
         let outside = if rigid {
             (0..dim).any(|d| c[d] < domain.min[d] - tol || c[d] > domain.max[d] + tol)
         } else {
@@ -1510,7 +1510,7 @@ fn motion_direction(
     let v: Vec<f64> = if inner.as_rule() == Rule::point {
         cx.point(inner, dim)?
     } else {
-        let (_, c, _) = slidewave_core::rigid::shape_moments(shape);
+        let (_, c, _) = slidewave_core::shapes::shape_moments(shape);
         let mut best: Option<(f64, Vec<f64>)> = None;
         for (w, _) in beds {
             match w {

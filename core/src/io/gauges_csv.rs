@@ -96,12 +96,12 @@ impl GaugeWriter {
                 Gauge::Track(b) => match sim.bodies.get(*b) {
                     Some(body) => {
                         for d in 0..D {
-                            row.push(csv_value(body.centre[d]));
+                            row.push(csv_value(body.state.centre[d]));
                         }
                         for d in 0..D {
-                            row.push(csv_value(body.velocity[d]));
+                            row.push(csv_value(body.state.velocity[d]));
                         }
-                        row.push(csv_value(body.displacement));
+                        row.push(csv_value(body.state.displacement));
                     }
                     None => row.extend(std::iter::repeat_n(String::new(), 2 * D + 1)),
                 },

@@ -98,8 +98,8 @@ fn momentum<T: Real>(sim: &slidewave_core::Simulation<T, 2>) -> [f64; 2] {
         }
     }
     for b in &sim.bodies {
-        p[0] += b.mass * b.velocity.x;
-        p[1] += b.mass * b.velocity.y;
+        p[0] += b.mass * b.state.velocity.x;
+        p[1] += b.mass * b.state.velocity.y;
     }
     p
 }
@@ -138,7 +138,7 @@ fn momentum_drift<T: Real>(solver: ViscousSolver) -> f64 {
         solver == ViscousSolver::Implicit
     );
     let v0 = 0.01;
-    sim.bodies[0].velocity.x = v0;
+    sim.bodies[0].state.velocity.x = v0;
     let start = momentum(&sim);
     let body_momentum = sim.bodies[0].mass * v0;
     let rep = advance(&mut sim, 0.1, 2);
@@ -148,13 +148,13 @@ fn momentum_drift<T: Real>(solver: ViscousSolver) -> f64 {
         "coasting disc {} {solver:?}: {} steps, body speed {:.5} m/s (from {v0}), momentum drift {drift:.2e} of the body's start",
         T::NAME,
         rep.steps,
-        sim.bodies[0].velocity.x,
+        sim.bodies[0].state.velocity.x,
     );
     // The drag must have acted, or the test shows nothing.
     assert!(
-        sim.bodies[0].velocity.x < 0.9 * v0,
+        sim.bodies[0].state.velocity.x < 0.9 * v0,
         "{}",
-        sim.bodies[0].velocity.x
+        sim.bodies[0].state.velocity.x
     );
     drift
 }

@@ -102,7 +102,7 @@ fn run_case<T: Real>(case: u32, free: bool, spacing: Option<f64>, until: f64) ->
         for (k, g) in spots.iter().enumerate() {
             eta[k].push(surface_elevation(&sim, g));
         }
-        disp.push(sim.bodies[0].displacement);
+        disp.push(sim.bodies[0].state.displacement);
     }
     let gauges = compare_gauges(case, &lab, &times, &eta, until);
     let displacement_gap = lab

@@ -34,8 +34,8 @@ fn heinrich<T: Real>() -> Figures {
         t += dt;
         advance(&mut sim, t, 2);
         let b = &sim.bodies[0];
-        speeds.push((t, b.velocity[0], b.speed));
-        if b.stopped && arrival.is_nan() {
+        speeds.push((t, b.state.velocity[0], b.state.speed));
+        if b.stopped() && arrival.is_nan() {
             arrival = t;
         }
         let top = sim

@@ -69,7 +69,7 @@ fn falls_with_added_mass_acceleration<T: Real, const D: usize>(dp: f64) {
     while t < 0.05 - 1e-9 {
         t += 0.0025;
         advance(&mut sim, t, 2);
-        samples.push((t, -sim.bodies[0].velocity[D - 1]));
+        samples.push((t, -sim.bodies[0].state.velocity[D - 1]));
     }
     let slope = |from: f64, to: f64| {
         let fit: Vec<(f64, f64)> = samples
@@ -86,7 +86,7 @@ fn falls_with_added_mass_acceleration<T: Real, const D: usize>(dp: f64) {
     let start = slope(0.0025, 0.0125);
     let later = slope(0.0125, 0.05);
     let b = &sim.bodies[0];
-    let drop = b.start[D - 1] - b.centre[D - 1];
+    let drop = b.state.start[D - 1] - b.state.centre[D - 1];
     let a_disp = 2.0 * drop / (t * t);
     let gamma = 2.0;
     let a0 = G * (gamma - 1.0) / (gamma + cm);
@@ -100,9 +100,9 @@ fn falls_with_added_mass_acceleration<T: Real, const D: usize>(dp: f64) {
         100.0 * (start / a0 - 1.0),
         100.0 * (later / a0 - 1.0),
         (0..D - 1)
-            .map(|d| (b.centre[d] - b.start[d]).abs())
+            .map(|d| (b.state.centre[d] - b.state.start[d]).abs())
             .fold(0.0, f64::max),
-        b.omega.norm()
+        b.state.omega.norm()
     );
     // 8%: the body surface is resolved to about half a spacing (R / dp = 10 in 2D, 3 in 3D),
     // and the first acoustic transit sits inside the window.
@@ -136,7 +136,7 @@ fn body_motion_does_not_depend_on_the_thread_count() {
         let mut sim = build::<f64, 2>(&scene).expect("scene builds");
         advance(&mut sim, 0.02, threads);
         let b = &sim.bodies[0];
-        (b.centre, b.velocity, b.omega, b.force)
+        (b.state.centre, b.state.velocity, b.state.omega, b.force)
     };
     // Per-particle forces are gathered in parallel and summed in particle order, so the
     // body's state is the same to the last bit on one thread and on two.

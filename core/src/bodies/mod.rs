@@ -1,0 +1,503 @@
+//! Rigid bodies made of particles, and their motion.
+//!
+//! A body's particles are lattice points of its shape within the kernel's reach of the
+//! outside (a shell; the inside carries no particles; `shell`). They act on the fluid as
+//! moving dummy-wall particles (Adami, Hu & Adams 2012, with the wall acceleration in the
+//! pressure extrapolation), and the fluid's force on each particle is the reaction of the
+//! fluid-wall pair terms (`physics::body_force`). Mass, centre of mass and inertia come from
+//! the shape's exact moments (`shapes::shape_moments`; not from the particles, which only
+//! fill a shell).
+//!
+//! The coupling with the fluid is two verbs: `Body::particle` places the body's particles
+//! from its state, and `Body::accelerate` (with `Body::take_impulse` for a force that acted
+//! over a whole step) takes the fluid's force and torque. How the body then moves is its
+//! `motions::Motion`: sliding, prescribed or free.
+//!
+//! Body state is kept in f64 whatever the fluid's precision, in three components (a 2D scene
+//! (x, z) is embedded as (x, z, 0), so a 2D rotation is a rotation about the third axis), and
+//! is advanced by the same kick-drift-kick as the fluid:
+//!   V^{n+1/2} = V^n + dt/2 A^n,  X^{n+1} = X^n + dt V^{n+1/2},  V^{n+1} = V^{n+1/2} + dt/2 A^{n+1}
+//! with A from Newton's law for translation and Euler's equations
+//! I alpha = tau - omega x (I omega) for rotation (world frame, I = R I_body R^T).
+
+pub mod motions;
+mod shell;
+
+use crate::scene::RigidBody;
+use crate::shapes::Aabb;
+use motions::{Inertia, Load, Motion};
+use nalgebra::{Matrix3, Vector3};
+
+/// The kinematic state of a body (f64, three components).
+#[derive(Clone, Debug)]
+pub struct BodyState {
+    /// Initial centre of mass (m).
+    pub start: Vector3<f64>,
+    /// Centre of mass (m).
+    pub centre: Vector3<f64>,
+    /// Velocity of the centre of mass (m/s).
+    pub velocity: Vector3<f64>,
+    /// Orientation: body frame to world frame.
+    pub rotation: Matrix3<f64>,
+    /// Angular velocity (rad/s, world frame).
+    pub omega: Vector3<f64>,
+    /// Acceleration of the centre of mass (m/s2).
+    pub acceleration: Vector3<f64>,
+    /// Angular acceleration (rad/s2).
+    pub alpha: Vector3<f64>,
+    /// Displacement along the path (m): along the direction for sliding and prescribed
+    /// motion, the distance travelled by the centre of mass for free motion.
+    pub displacement: f64,
+    /// Speed along the direction (m/s; sliding and prescribed motion).
+    pub speed: f64,
+}
+
+/// A rigid body: its constants, its state and its motion.
+#[derive(Debug)]
+pub struct Body {
+    /// Name from the scene.
+    pub name: String,
+    /// Mass (kg; kg/m in 2D).
+    pub mass: f64,
+    /// Volume (m3; area in 2D).
+    pub volume: f64,
+    /// Inertia tensor about the centre of mass in the body frame (kg m2).
+    pub inertia: Matrix3<f64>,
+    /// The kinematic state.
+    pub state: BodyState,
+    /// Force of the fluid (and walls) on the body at the last force evaluation, with the
+    /// implicit viscous reaction of the step when there is one (N; N/m in 2D).
+    pub force: Vector3<f64>,
+    /// Torque of the fluid about the centre of mass (N m).
+    pub torque: Vector3<f64>,
+    /// Index of the body's first particle in the wall store.
+    pub first: usize,
+    /// A 2D body (rotation about the third axis only).
+    pub planar: bool,
+    /// Particle offsets from the centre of mass in the body frame (m): the shell's, then the
+    /// keel's.
+    pub local: Vec<Vector3<f64>>,
+    /// Number of keel particles, the last of `local` (`shell::keel_points`): repulsion only.
+    pub keel: usize,
+    /// How it moves.
+    motion: Box<dyn Motion>,
+}
+
+impl Clone for Body {
+    fn clone(&self) -> Self {
+        Body {
+            name: self.name.clone(),
+            mass: self.mass,
+            volume: self.volume,
+            inertia: self.inertia,
+            state: self.state.clone(),
+            force: self.force,
+            torque: self.torque,
+            first: self.first,
+            planar: self.planar,
+            local: self.local.clone(),
+            keel: self.keel,
+            motion: self.motion.boxed(),
+        }
+    }
+}
+
+impl Body {
+    /// Builds a body from its scene description: mass properties from the shape's exact
+    /// moments, particles on the fluid's lattice (dp) within `depth` of the outside, and for
+    /// sliding and prescribed motion a keel under them (`shell::keel_points`). Returns the
+    /// body and its particles' initial positions (three components). `first` is the
+    /// index its particles start at in the wall store; `up` is the vertical unit vector;
+    /// `in_wall` tells a point inside a static wall, where alone the keel is kept (no fluid
+    /// is placed there, so a keel point never sits on a fluid particle).
+    ///
+    /// A body that reaches outside `domain` (a slide cut by a symmetry wall) keeps only the
+    /// particles inside it, and its mass properties are those of the part inside, summed on
+    /// a lattice of dp/4 (the exact moments would count the part beyond the wall, which the
+    /// fluid never touches).
+    pub fn new(
+        spec: &RigidBody,
+        domain: &Aabb,
+        dp: f64,
+        depth: f64,
+        first: usize,
+        up: Vector3<f64>,
+        in_wall: &dyn Fn(&[f64]) -> bool,
+    ) -> (Body, Vec<Vector3<f64>>) {
+        let sh = shell::place(spec, domain, dp, depth, up, in_wall);
+        let centre = sh.centre;
+        let body = Body {
+            name: spec.name.clone(),
+            mass: spec.density * sh.volume,
+            volume: sh.volume,
+            inertia: sh.inertia_per_density * spec.density,
+            state: BodyState {
+                start: centre,
+                centre,
+                velocity: Vector3::zeros(),
+                rotation: Matrix3::identity(),
+                omega: Vector3::zeros(),
+                acceleration: Vector3::zeros(),
+                alpha: Vector3::zeros(),
+                displacement: 0.0,
+                speed: 0.0,
+            },
+            force: Vector3::zeros(),
+            torque: Vector3::zeros(),
+            first,
+            planar: domain.min.len() == 2,
+            local: sh.particles.iter().map(|x| x - centre).collect(),
+            keel: sh.keel,
+            motion: motions::for_scene(&spec.motion, sh.direction, sh.normal),
+        };
+        (body, sh.particles)
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.local.len()
+    }
+
+    /// True when the body has no particles (a shape smaller than the lattice).
+    pub fn is_empty(&self) -> bool {
+        self.local.is_empty()
+    }
+
+    /// A sliding body that reached its stop.
+    pub fn stopped(&self) -> bool {
+        self.motion.stopped()
+    }
+
+    /// Position, velocity and acceleration of particle `k` (world frame): the first verb of
+    /// the coupling, placing the body's particles from its state.
+    pub fn particle(&self, k: usize) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        let s = &self.state;
+        let r = s.rotation * self.local[k];
+        let v = s.velocity + s.omega.cross(&r);
+        let a = s.acceleration + s.alpha.cross(&r) + s.omega.cross(&s.omega.cross(&r));
+        (s.centre + r, v, a)
+    }
+
+    /// Takes the force and torque of the fluid at the current state and sets the body's
+    /// accelerations under `gravity` (m/s2): the second verb of the coupling. For a sliding
+    /// body the bed takes the normal part; friction opposes the motion (or holds the body
+    /// while the drive is below it).
+    pub fn accelerate(
+        &mut self,
+        force: Vector3<f64>,
+        torque: Vector3<f64>,
+        gravity: Vector3<f64>,
+        time: f64,
+    ) {
+        self.force = force;
+        self.torque = torque;
+        let load = Load {
+            force,
+            torque,
+            gravity,
+        };
+        let m = Inertia {
+            mass: self.mass,
+            tensor: &self.inertia,
+            planar: self.planar,
+        };
+        self.motion.accelerate(&mut self.state, m, &load, time);
+    }
+
+    /// Takes a force and torque that acted over the whole step `dt` (the implicit viscous
+    /// step's reaction) as an impulse on the velocities, and adds them to the reported force
+    /// and torque. A sliding body takes the part along its direction; it does not start from
+    /// rest unless its drive with this force passes friction, and a drag does not reverse it.
+    /// A prescribed body's motion does not change.
+    pub fn take_impulse(&mut self, force: Vector3<f64>, torque: Vector3<f64>, dt: f64) {
+        self.force += force;
+        self.torque += torque;
+        let m = Inertia {
+            mass: self.mass,
+            tensor: &self.inertia,
+            planar: self.planar,
+        };
+        self.motion
+            .take_impulse(&mut self.state, m, (force, torque), dt);
+    }
+
+    /// Half kick: velocities advanced by `half` s with the current accelerations; a
+    /// prescribed body takes its law's velocity at `time`.
+    pub fn kick(&mut self, half: f64, time: f64) {
+        self.motion.kick(&mut self.state, half, time);
+    }
+
+    /// Drift over `dt` to the time `t_new`: positions (and orientation) from the half-step
+    /// velocities; a prescribed body moves to its law's position, with the mean velocity of
+    /// the step; a sliding body stops at its stop.
+    pub fn drift(&mut self, dt: f64, t_new: f64) {
+        self.motion.drift(&mut self.state, dt, t_new);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::motions::law_state;
+    use super::*;
+    use crate::scene::{BodyMotion, PrescribedLaw};
+    use crate::shapes::RegionShape;
+
+    fn big(dim: usize) -> Aabb {
+        Aabb::new(&vec![-10.0; dim], &vec![10.0; dim])
+    }
+
+    #[test]
+    fn a_body_cut_by_the_domain_keeps_the_inside_half() {
+        let ball = RegionShape::Ellipsoid {
+            centre: [0.5, 0.0, 0.5],
+            semi_axes: [0.1; 3],
+        };
+        let domain = Aabb::new(&[0.0; 3], &[1.0; 3]);
+        let (b, parts) = Body::new(
+            &spec(ball.clone(), BodyMotion::Free),
+            &domain,
+            0.02,
+            0.06,
+            0,
+            Vector3::z(),
+            &|_| true,
+        );
+        let half = 2.0 / 3.0 * std::f64::consts::PI * 1e-3;
+        assert!((b.volume - half).abs() < 0.02 * half, "{}", b.volume);
+        // Centroid of a half ball 3r/8 from the cut.
+        assert!(
+            (b.state.start.y - 0.0375).abs() < 2e-3,
+            "{}",
+            b.state.start.y
+        );
+        assert!(parts.iter().all(|p| p.y >= 0.0));
+    }
+
+    fn spec(shape: RegionShape, motion: BodyMotion) -> RigidBody {
+        RigidBody {
+            name: "b".into(),
+            density: 2000.0,
+            shape,
+            motion,
+        }
+    }
+
+    #[test]
+    fn mass_properties_of_a_triangle_and_a_sphere() {
+        // Right triangle with legs 0.5: area 0.125, centroid at the mean of the vertices,
+        // polar moment about the centroid (a^2 + b^2 + c^2) A / 36 = 0.0026042 per density.
+        let tri = RegionShape::Polygon(vec![[0.0, 1.0], [0.5, 1.0], [0.5, 0.5]]);
+        let (b, parts) = Body::new(
+            &spec(tri, BodyMotion::Free),
+            &big(2),
+            0.01,
+            0.03,
+            0,
+            Vector3::new(0.0, 1.0, 0.0),
+            &|_| true,
+        );
+        assert!((b.volume - 0.125).abs() < 1e-12, "{}", b.volume);
+        assert!((b.state.start - Vector3::new(1.0 / 3.0, 5.0 / 6.0, 0.0)).norm() < 1e-12);
+        let polar = (0.25 + 0.25 + 0.5) * 0.125 / 36.0 * 2000.0;
+        assert!(
+            (b.inertia[(2, 2)] - polar).abs() < 1e-9 * polar,
+            "{}",
+            b.inertia[(2, 2)]
+        );
+        // A shell: fewer particles than lattice points, none farther than 3 dp inside.
+        assert!(parts.len() < 1250 && parts.len() > 300, "{}", parts.len());
+        // Sphere of radius 0.1: volume 4/3 pi r^3, I = 2/5 m r^2 on every axis.
+        let ball = RegionShape::Ellipsoid {
+            centre: [0.5, 0.5, 0.5],
+            semi_axes: [0.1; 3],
+        };
+        let (s, _) = Body::new(
+            &spec(ball, BodyMotion::Free),
+            &big(3),
+            0.01,
+            0.03,
+            0,
+            Vector3::new(0.0, 0.0, 1.0),
+            &|_| true,
+        );
+        let v = 4.0 / 3.0 * std::f64::consts::PI * 1e-3;
+        assert!((s.volume - v).abs() < 1e-12, "{}", s.volume);
+        let i = 0.4 * s.mass * 0.01;
+        for d in 0..3 {
+            assert!((s.inertia[(d, d)] - i).abs() < 1e-9 * i);
+        }
+        assert!(s.inertia[(0, 1)].abs() < 1e-12 * i);
+    }
+
+    /// The Heinrich-like triangle sliding down a 45 degree bed with friction `mu`.
+    fn slide(mu: f64, stop_after: Option<f64>) -> Body {
+        let motion = BodyMotion::Sliding {
+            direction: vec![1.0, -1.0],
+            friction: mu,
+            stop_after,
+        };
+        let tri = RegionShape::Polygon(vec![[0.0, 1.0], [0.5, 1.0], [0.5, 0.5]]);
+        Body::new(
+            &spec(tri, motion),
+            &big(2),
+            0.02,
+            0.06,
+            0,
+            Vector3::y(),
+            &|_| true,
+        )
+        .0
+    }
+
+    #[test]
+    fn sliding_body_accelerates_down_its_direction_and_stops() {
+        let g = Vector3::new(0.0, -9.81, 0.0);
+        let mut b = slide(0.0, Some(0.1));
+        b.accelerate(Vector3::zeros(), Vector3::zeros(), g, 0.0);
+        let a = 9.81 / 2f64.sqrt();
+        assert!((b.state.acceleration.norm() - a).abs() < 1e-9);
+        // Friction 0.5 with no fluid force: a = g (sin - mu cos).
+        let mut rough = slide(0.5, Some(0.1));
+        rough.accelerate(Vector3::zeros(), Vector3::zeros(), g, 0.0);
+        assert!((rough.state.acceleration.norm() - 0.5 * a).abs() < 1e-9);
+        // Friction above the slope's tangent holds it.
+        let mut held = slide(1.5, Some(0.1));
+        held.accelerate(Vector3::zeros(), Vector3::zeros(), g, 0.0);
+        held.kick(0.01, 0.0);
+        assert_eq!(held.state.speed, 0.0);
+        let dt = 1e-3;
+        let mut t = 0.0;
+        b.accelerate(Vector3::zeros(), Vector3::zeros(), g, t);
+        while t < 1.0 {
+            b.kick(0.5 * dt, t);
+            b.drift(dt, t + dt);
+            t += dt;
+            b.accelerate(Vector3::zeros(), Vector3::zeros(), g, t);
+            b.kick(0.5 * dt, t);
+        }
+        assert!(b.stopped() && (b.state.displacement - 0.1).abs() < 1e-12 && b.state.speed == 0.0);
+    }
+
+    #[test]
+    fn a_sliding_body_takes_an_impulse_within_its_friction_law() {
+        let mut b = slide(1.5, None);
+        let g = Vector3::new(0.0, -9.81, 0.0);
+        let t = Vector3::new(1.0, -1.0, 0.0) / 2f64.sqrt();
+        // Held by friction: drive g sin 45, friction 1.5 g cos 45 (per unit mass).
+        b.accelerate(Vector3::zeros(), Vector3::zeros(), g, 0.0);
+        let margin = 0.5 * 9.81 / 2f64.sqrt();
+        // A push below the friction margin does not start it.
+        b.take_impulse(t * (0.5 * margin * b.mass), Vector3::zeros(), 0.01);
+        assert_eq!(b.state.speed, 0.0);
+        // A push past it does, by force dt / mass.
+        b.take_impulse(t * (2.0 * margin * b.mass), Vector3::zeros(), 0.01);
+        assert!(
+            (b.state.speed - 2.0 * margin * 0.01).abs() < 1e-12,
+            "{}",
+            b.state.speed
+        );
+        // A drag larger than the body's momentum brings it to rest, not backwards; the
+        // reported force sums the three.
+        b.take_impulse(t * (-10.0 * margin * b.mass), Vector3::zeros(), 0.01);
+        assert_eq!(b.state.speed, 0.0);
+        assert!((b.force - t * (-7.5 * margin * b.mass)).norm() < 1e-9 * b.mass);
+    }
+
+    #[test]
+    fn a_slide_has_a_keel_one_layer_under_its_base_and_only_inside_the_bed() {
+        // The Heinrich block on its 45 degree slope: the bed is the line x + y = 1 below it.
+        let dir = vec![1.0, -1.0];
+        let motion = BodyMotion::Sliding {
+            direction: dir,
+            friction: 0.0,
+            stop_after: None,
+        };
+        let tri = RegionShape::Polygon(vec![[0.0, 1.0], [0.5, 1.0], [0.5, 0.5]]);
+        let dp = 0.02;
+        let in_bed = |p: &[f64]| p[0] + p[1] < 1.0;
+        let (b, parts) = Body::new(
+            &spec(tri.clone(), motion.clone()),
+            &big(2),
+            dp,
+            0.06,
+            0,
+            Vector3::y(),
+            &in_bed,
+        );
+        // The hypotenuse runs along a lattice diagonal, 25 points x + y = 0.98 lie 0.014 m
+        // under it (the next diagonal, 0.028 m, is beyond one spacing).
+        assert!(b.keel > 20 && b.keel <= 25, "{}", b.keel);
+        let normal = Vector3::new(1.0, 1.0, 0.0) / 2f64.sqrt();
+        let keel = &parts[parts.len() - b.keel..];
+        for p in keel {
+            assert!(!tri.contains(&[p.x, p.y]) && in_bed(&[p.x, p.y]));
+            // Within one spacing under the base, and not beside it.
+            let below = (1.0 - p.x - p.y) / 2f64.sqrt();
+            assert!(below > 0.0 && below <= dp + 1e-12, "{below}");
+            let q = p + normal * below;
+            assert!((0.0..=0.5).contains(&q.x), "{q}");
+        }
+        // Above a bed, or in free motion, there is none.
+        let (b, _) = Body::new(
+            &spec(tri.clone(), motion),
+            &big(2),
+            dp,
+            0.06,
+            0,
+            Vector3::y(),
+            &|_| false,
+        );
+        assert_eq!(b.keel, 0);
+        let (b, _) = Body::new(
+            &spec(tri, BodyMotion::Free),
+            &big(2),
+            dp,
+            0.06,
+            0,
+            Vector3::y(),
+            &in_bed,
+        );
+        assert_eq!(b.keel, 0);
+    }
+
+    #[test]
+    fn prescribed_series_interpolates_and_free_body_falls_and_spins() {
+        let law = PrescribedLaw::Series {
+            time: vec![0.0, 1.0, 2.0],
+            displacement: vec![0.0, 0.5, 0.5],
+        };
+        assert_eq!(law_state(&law, 0.5), (0.25, 0.5, 0.0));
+        assert_eq!(law_state(&law, 3.0), (0.5, 0.0, 0.0));
+        let disc = RegionShape::Circle {
+            centre: [0.0, 0.0],
+            radius: 0.1,
+        };
+        let (mut b, _) = Body::new(
+            &spec(disc, BodyMotion::Free),
+            &big(2),
+            0.01,
+            0.03,
+            0,
+            Vector3::y(),
+            &|_| true,
+        );
+        let g = Vector3::new(0.0, -9.81, 0.0);
+        let torque = Vector3::new(0.0, 0.0, 1.0);
+        let dt = 1e-3;
+        b.accelerate(Vector3::zeros(), torque, g, 0.0);
+        for k in 0..100 {
+            b.kick(0.5 * dt, k as f64 * dt);
+            b.drift(dt, (k + 1) as f64 * dt);
+            b.accelerate(Vector3::zeros(), torque, g, (k + 1) as f64 * dt);
+            b.kick(0.5 * dt, (k + 1) as f64 * dt);
+        }
+        // Free fall: 0.5 g t^2 at t = 0.1 s (exact for constant acceleration).
+        assert!((b.state.start.y - b.state.centre.y - 0.5 * 9.81 * 0.01).abs() < 1e-9);
+        // Constant torque: omega = tau t / I.
+        let izz = b.inertia[(2, 2)];
+        assert!((b.state.omega.z - 0.1 / izz).abs() < 1e-9 * (0.1 / izz));
+        let (p, v, _) = b.particle(0);
+        let r = p - b.state.centre;
+        assert!((v - b.state.velocity - b.state.omega.cross(&r)).norm() < 1e-12);
+    }
+}
