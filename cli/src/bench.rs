@@ -3,33 +3,43 @@
 //! the end time.
 
 use crate::Precision;
+use crate::progress::Reporter;
 use crate::solve::{SolveError, solve};
 use slidewave_cases::benchmark_dam_break;
 use slidewave_core::runner::RunOptions;
 use std::path::Path;
 use std::process::ExitCode;
 
-/// Runs the grid of spacings x precisions x threads and prints a table.
-pub fn run(
-    spacings: &[f64],
-    precisions: &[Precision],
-    threads: &[usize],
-    until: f64,
-    csv: Option<&Path>,
-) -> ExitCode {
+/// The runs of a bench: every spacing x precision x thread count.
+pub struct Grid {
+    /// Particle spacings (m).
+    pub spacings: Vec<f64>,
+    /// Precisions.
+    pub precisions: Vec<Precision>,
+    /// Thread counts.
+    pub threads: Vec<usize>,
+}
+
+/// Runs the grid to `until` (default: the benchmark's 0.2 s) and prints a table; progress
+/// goes to stderr unless `quiet`.
+pub fn run(grid: &Grid, until: Option<f64>, csv: Option<&Path>, quiet: bool) -> ExitCode {
+    let until = until.unwrap_or(benchmark_dam_break(0.02).duration);
     let header = "spacing_m,precision,threads,fluid_particles,wall_particles,steps,wall_s,particle_steps_per_s,front_m";
     let mut rows = vec![header.to_string()];
     println!(
         "| dp (m) | precision | threads | particles (fluid + wall) | steps | wall s | particle-steps/s | front at {until} s (m) |"
     );
     println!("|---|---|---|---|---|---|---|---|");
-    for &dp in spacings {
+    for &dp in &grid.spacings {
         let mut scene = benchmark_dam_break(dp);
         scene.duration = until;
-        for &p in precisions {
-            for &t in threads {
+        for &p in &grid.precisions {
+            for &t in &grid.threads {
                 let opts = RunOptions::quiet(until, t);
-                match solve(&scene, p, &opts, &mut |_| {}, &mut |_| {}) {
+                let mut reporter = Reporter::new(quiet, 10.0);
+                let result = solve(&scene, p, &opts, &mut |_| {}, &mut |p| reporter.update(p));
+                reporter.finish();
+                match result {
                     Ok(o) => {
                         let r = &o.report;
                         println!(

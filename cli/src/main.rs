@@ -112,6 +112,45 @@ struct RunArgs {
     until: UntilArg,
 }
 
+/// The grid of runs of a command that compares several: `--spacings`, `--precisions`,
+/// `--threads` as comma-separated lists.
+#[derive(Args, Clone, Debug)]
+struct GridArgs {
+    /// Particle spacings in m.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "0.02,0.01",
+        allow_negative_numbers = true
+    )]
+    spacings: Vec<f64>,
+    /// Precisions.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "f32,f64")]
+    precisions: Vec<Precision>,
+    /// Thread counts.
+    #[arg(long, value_delimiter = ',', default_value = "1,2")]
+    threads: Vec<NonZeroUsize>,
+}
+
+impl GridArgs {
+    /// The grid, refused unless every spacing is a positive number of metres.
+    fn get(&self) -> Result<bench::Grid, ExitCode> {
+        if self
+            .spacings
+            .iter()
+            .any(|dp| !(dp.is_finite() && *dp > 0.0))
+        {
+            eprintln!("error: --spacings must be positive numbers of metres");
+            return Err(ExitCode::from(2));
+        }
+        Ok(bench::Grid {
+            spacings: self.spacings.clone(),
+            precisions: self.precisions.clone(),
+            threads: self.threads.iter().map(|t| t.get()).collect(),
+        })
+    }
+}
+
 /// `--max-particles`, shared by `run` and `check`.
 #[derive(Args, Clone, Copy, Debug)]
 struct LimitArg {
@@ -154,24 +193,19 @@ enum Command {
     /// Benchmark: the standard 2D dam break (1 m x 2 m column, 4 m x 3 m tank) at several spacings,
     /// precisions and thread counts; prints particle-steps per second and the front at 0.2 s.
     Bench {
-        /// Particle spacings in m.
-        #[arg(long, value_delimiter = ',', default_value = "0.02,0.01")]
-        spacings: Vec<f64>,
-        /// Precisions.
-        #[arg(long, value_enum, value_delimiter = ',', default_value = "f32,f64")]
-        precisions: Vec<Precision>,
-        /// Thread counts.
-        #[arg(long, value_delimiter = ',', default_value = "1,2")]
-        threads: Vec<usize>,
-        /// Simulated time in s.
-        #[arg(long, default_value_t = 0.2)]
-        until: f64,
+        #[command(flatten)]
+        grid: GridArgs,
+        #[command(flatten)]
+        until: UntilArg,
         /// Also write the table as CSV to this file.
         #[arg(long)]
         csv: Option<PathBuf>,
+        /// No progress display (the table is printed all the same).
+        #[arg(long)]
+        quiet: bool,
     },
-    /// Studies: `viscosity` runs a 2D scenario with explicit and with implicit viscosity at
-    /// the same eta_max and prints run time, steps, slide front and largest wave at --at times.
+    /// Studies: `viscosity` runs a scenario with explicit and with implicit viscosity at the
+    /// same eta_max and prints run time, steps, slide front and largest wave at --at times.
     Study {
         /// What to study.
         #[arg(value_enum)]
@@ -274,12 +308,17 @@ fn main() -> ExitCode {
             )
         }
         Command::Bench {
-            spacings,
-            precisions,
-            threads,
+            grid,
             until,
             csv,
-        } => bench::run(&spacings, &precisions, &threads, until, csv.as_deref()),
+            quiet,
+        } => {
+            let (grid, until) = match (grid.get(), until.get()) {
+                (Ok(g), Ok(t)) => (g, t),
+                (Err(code), _) | (_, Err(code)) => return code,
+            };
+            bench::run(&grid, until, csv.as_deref(), quiet)
+        }
         Command::Study {
             what: StudyKind::Viscosity,
             file,

@@ -1,7 +1,7 @@
 //! The one progress reporter of the commands that run a simulation (`run`, `example`,
-//! `study`): on a terminal an indicatif bar redrawn at most ten times a second; otherwise
-//! (a log file, a pipe) a plain line on stderr every `every` seconds of wall time and at the
-//! end; nothing when quiet. `bench` prints only its table.
+//! `bench`, `study`): on a terminal an indicatif bar redrawn at most ten times a second;
+//! otherwise (a log file, a pipe) a plain line on stderr every `every` seconds of wall time
+//! and at the end; nothing when quiet. `bench` prints its table on stdout, apart from it.
 
 use indicatif::{ProgressBar, ProgressStyle};
 use slidewave_core::runner::Progress;

@@ -2,11 +2,12 @@
 //! the same eta_max; run time, steps, and the slide front and largest wave at chosen times.
 //!
 //! The wave is measured against the initial state: the free surface along x (one point per
-//! spacing, away from the domain's ends) at each time minus the same line at t = 0; the crest
-//! is its largest value, the trough its smallest. The slide front is the largest x of a Bingham
+//! spacing, away from the domain's ends; in 3D along the domain's middle in y) at each time
+//! minus the same line at t = 0; the crest is its largest value, the trough its smallest. The slide front is the largest x of a Bingham
 //! material's particles plus dp/2.
 
 use crate::progress::Reporter;
+use crate::solve::{TypedJob, with_types};
 use crate::{Precision, SolverKind};
 use slidewave_core::gauges::surface_elevation;
 use slidewave_core::runner::{RunOptions, run};
@@ -32,11 +33,27 @@ struct Series {
     rows: Vec<Row>,
 }
 
-fn surface_line<T: Real>(sim: &Simulation<T, 2>, xs: &[f64]) -> Vec<f64> {
-    xs.iter().map(|&x| surface_elevation(sim, &[x])).collect()
+/// The free surface at the horizontal points `at` (x, and y in 3D).
+fn surface_line<T: Real, const D: usize>(sim: &Simulation<T, D>, at: &[Vec<f64>]) -> Vec<f64> {
+    at.iter().map(|p| surface_elevation(sim, p)).collect()
 }
 
-fn series<T: Real>(
+/// One solver's run as a [`TypedJob`].
+struct SeriesJob<'a> {
+    scene: &'a Scene,
+    solver: ViscousSolver,
+    times: &'a [f64],
+    threads: usize,
+}
+
+impl TypedJob for SeriesJob<'_> {
+    type Output = Result<Series, String>;
+    fn run<T: Real, const D: usize>(self) -> Self::Output {
+        series::<T, D>(self.scene, self.solver, self.times, self.threads)
+    }
+}
+
+fn series<T: Real, const D: usize>(
     scene: &Scene,
     solver: ViscousSolver,
     times: &[f64],
@@ -44,15 +61,19 @@ fn series<T: Real>(
 ) -> Result<Series, String> {
     let mut scene = scene.clone();
     scene.numerics.viscous_solver = solver;
-    let mut sim = build::<T, 2>(&scene).map_err(|e| e.to_string())?;
+    let mut sim = build::<T, D>(&scene).map_err(|e| e.to_string())?;
     let dp = scene.spacing;
     let (x0, x1) = (
         scene.domain.min[0] + 2.0 * dp,
         scene.domain.max[0] - 2.0 * dp,
     );
     let n = ((x1 - x0) / dp).floor().max(1.0) as usize;
-    let xs: Vec<f64> = (0..=n)
-        .map(|i| x0 + (x1 - x0) * i as f64 / n as f64)
+    let y_mid = 0.5 * (scene.domain.min[1] + scene.domain.max[1]);
+    let xs: Vec<Vec<f64>> = (0..=n)
+        .map(|i| {
+            let x = x0 + (x1 - x0) * i as f64 / n as f64;
+            if D == 3 { vec![x, y_mid] } else { vec![x] }
+        })
         .collect();
     let still = surface_line(&sim, &xs);
     let name = if solver == ViscousSolver::Explicit {
@@ -120,17 +141,19 @@ pub fn viscosity(
     threads: usize,
     solvers: &[SolverKind],
 ) -> ExitCode {
-    if scene.dimension != 2 {
-        eprintln!("error: study viscosity measures 2D scenes (the free surface along x)");
-        return ExitCode::from(2);
-    }
     if times.is_empty() || times.windows(2).any(|w| w[1] <= w[0]) || times[0] <= 0.0 {
         eprintln!("error: --at needs increasing positive times, e.g. --at 0.4,0.8");
         return ExitCode::from(2);
     }
-    let go = |solver| match precision {
-        Precision::F32 => series::<f32>(scene, solver, times, threads),
-        Precision::F64 => series::<f64>(scene, solver, times, threads),
+    let go = |solver| {
+        let job = SeriesJob {
+            scene,
+            solver,
+            times,
+            threads,
+        };
+        with_types(precision, scene.dimension, job)
+            .unwrap_or_else(|| Err(format!("a {}D scene", scene.dimension)))
     };
     let mut all = Vec::new();
     for solver in [ViscousSolver::Implicit, ViscousSolver::Explicit] {
