@@ -308,6 +308,15 @@ fn errors_name_line_and_column() {
     );
     assert_eq!((e.line, e.column), (4, 1), "{e}");
     assert!(e.message.contains("grid cells"), "{}", e.message);
+    // No gravity and no speed scale: at the gravity line (it used to point at the domain).
+    let e = fails(
+        "dimension 2\nspacing 5 cm\nduration 1 s\ndomain (0,0) (2, 1)\nwater level 0.5 m\ngravity 0 m/s2\n",
+    );
+    assert_eq!((e.line, e.column), (6, 1), "{e}");
+    assert!(
+        e.help.as_deref().is_some_and(|h| h.contains("max_speed")),
+        "{e}"
+    );
 }
 
 #[test]

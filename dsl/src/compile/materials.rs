@@ -1,0 +1,338 @@
+//! Materials: the `material` statements (newtonian, bingham, rigid) read with their
+//! properties and defaults, then the fluids of the scene resolved with the regions that use
+//! them (`water level` defaults to plain water), and notes on materials left unused.
+
+use super::{Ctx, DEFAULT_WATER, Frame, Kids, Statements, span};
+use crate::Rule;
+use crate::error::{Result, ScenarioError};
+use crate::units;
+use pest::iterators::Pair;
+use slidewave_core::scene::{Bingham, FluidMaterial, FluidRegion, RegionShape};
+use std::ops::Range;
+
+/// A fluid material with the span of its statement and of its name.
+pub(super) struct Material {
+    pub fluid: FluidMaterial,
+    pub span: Range<usize>,
+    pub name_span: Range<usize>,
+}
+
+/// A rigid material: name, density, statement span, name span.
+pub(super) type Rigid = (String, f64, Range<usize>, Range<usize>);
+
+/// The scene's fluids, its fluid regions and each region's statement span.
+pub(super) type Fluids = (Vec<FluidMaterial>, Vec<FluidRegion>, Vec<Range<usize>>);
+
+/// What a `material` statement defines.
+pub(super) enum Read {
+    Fluid(Material),
+    Rigid(Rigid),
+}
+
+/// Reads one `material` statement; the defaults it relies on go to `defaults`.
+pub(super) fn read(cx: &Ctx, st: Pair<Rule>, defaults: &mut Vec<String>) -> Result<Read> {
+    let src = cx.src;
+    let sp = span(&st);
+    let mut it = st.kids();
+    let mut next = || it.next();
+    let id = next().ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing name", None))?;
+    let kind = next()
+        .map(|k| (k.as_str().trim().to_string(), span(&k)))
+        .unwrap_or_default();
+    if kind.0 == "rigid" {
+        let mut density = None;
+        for prop in it.by_ref() {
+            let mut pi = prop.clone().kids();
+            let key = pi
+                .next()
+                .map(|k| k.as_str().to_string())
+                .unwrap_or_default();
+            let val = pi
+                .next()
+                .ok_or_else(|| ScenarioError::at(src, span(&prop), "missing value", None))?;
+            if key != "density" {
+                return cx.err(
+                    span(&prop),
+                    format!("unknown property `{key}` of a rigid material"),
+                    "a rigid material has a density only: material block { rigid density 2000 kg/m3 }",
+                );
+            }
+            density = Some(cx.positive(val, units::DENSITY, "density", "density 2000 kg/m3")?);
+        }
+        let Some(density) = density else {
+            return cx.err(
+                sp,
+                "a material needs a density",
+                "material block { rigid density 2000 kg/m3 }",
+            );
+        };
+        return Ok(Read::Rigid((
+            id.as_str().to_string(),
+            density,
+            sp,
+            span(&id),
+        )));
+    }
+    let bingham = kind.0 == "bingham";
+    let (mut density, mut viscosity, mut yield_stress, mut m, mut eta_max) =
+        (None, None, None, None, None);
+    for prop in it.by_ref() {
+        let mut pi = prop.clone().kids();
+        let key = pi
+            .next()
+            .map(|k| k.as_str().to_string())
+            .unwrap_or_default();
+        let val = pi
+            .next()
+            .ok_or_else(|| ScenarioError::at(src, span(&prop), "missing value", None))?;
+        match (key.as_str(), bingham) {
+            ("density", _) => {
+                density = Some(cx.positive(val, units::DENSITY, "density", "density 1000 kg/m3")?)
+            }
+            ("viscosity", _) => {
+                let vsp = span(&val);
+                let v = cx.expect(val, units::VISCOSITY, "viscosity", "viscosity 1.0e-3 Pa.s")?;
+                if v < 0.0 || (bingham && v == 0.0) {
+                    return cx.err(
+                        vsp,
+                        "viscosity must be positive (zero is allowed only for a newtonian fluid)",
+                        "viscosity 0.15 Pa.s",
+                    );
+                }
+                viscosity = Some(v);
+            }
+            ("yield_stress", true) => {
+                yield_stress = Some(cx.positive(
+                    val,
+                    units::PRESSURE,
+                    "yield_stress",
+                    "yield_stress 750 Pa",
+                )?)
+            }
+            ("regularisation", true) => {
+                m = Some(cx.positive(
+                    val,
+                    units::TIME,
+                    "regularisation (Papanastasiou m)",
+                    "regularisation 100 s",
+                )?)
+            }
+            ("max_viscosity", true) => {
+                eta_max = Some(cx.positive(
+                    val,
+                    units::VISCOSITY,
+                    "max_viscosity",
+                    "max_viscosity 1000 Pa.s",
+                )?)
+            }
+            (other, false) => {
+                return cx.err(
+                    span(&prop),
+                    format!("unknown property `{other}` of a newtonian material"),
+                    "properties: density, viscosity",
+                );
+            }
+            (other, true) => {
+                return cx.err(
+                    span(&prop),
+                    format!("unknown property `{other}` of a bingham material"),
+                    "properties: density, viscosity, yield_stress, regularisation, max_viscosity",
+                );
+            }
+        }
+    }
+    let density = match density {
+        Some(d) => d,
+        None => {
+            return cx.err(
+                sp,
+                "a material needs a density",
+                "material water { newtonian density 1000 kg/m3 viscosity 1e-3 Pa.s }",
+            );
+        }
+    };
+    let bingham = if bingham {
+        let (Some(ty), Some(_)) = (yield_stress, viscosity) else {
+            return cx.err(sp, "a bingham material needs a viscosity and a yield_stress", "material sand { bingham density 1950 kg/m3 viscosity 0.15 Pa.s yield_stress 750 Pa }");
+        };
+        if m.is_none() {
+            defaults.push(format!(
+                "{}: regularisation {} s",
+                id.as_str(),
+                Bingham::DEFAULT_REGULARISATION
+            ));
+        }
+        if eta_max.is_none() {
+            defaults.push(format!(
+                "{}: max_viscosity {} Pa.s",
+                id.as_str(),
+                Bingham::DEFAULT_MAX_VISCOSITY
+            ));
+        }
+        let b = Bingham {
+            yield_stress: ty,
+            regularisation: m.unwrap_or(Bingham::DEFAULT_REGULARISATION),
+            max_viscosity: eta_max.unwrap_or(Bingham::DEFAULT_MAX_VISCOSITY),
+        };
+        if b.max_viscosity < viscosity.unwrap_or(0.0) {
+            return cx.err(
+                sp,
+                "max_viscosity is below the plastic viscosity",
+                "max_viscosity must be at least the viscosity",
+            );
+        }
+        Some(b)
+    } else {
+        None
+    };
+    Ok(Read::Fluid(Material {
+        fluid: FluidMaterial {
+            name: id.as_str().to_string(),
+            density,
+            viscosity: viscosity.unwrap_or(0.0),
+            bingham,
+        },
+        span: sp,
+        name_span: span(&id),
+    }))
+}
+
+/// The fluids and the fluid regions: the fluid materials in order, each non-rigid slide as a
+/// region of its material, then the water below its level (plain water unless the scenario
+/// defines `water` or names another material). Returns the fluids, the regions and each
+/// region's statement span.
+pub(super) fn resolve(
+    cx: &Ctx,
+    st: &Statements,
+    frame: &Frame,
+    defaults: &mut Vec<String>,
+) -> Result<Fluids> {
+    let Statements {
+        materials,
+        rigids,
+        slides,
+        motions,
+        water,
+        ..
+    } = st;
+    let (domain, dim, dp) = (&frame.domain, frame.dim, frame.dp);
+    let whole = frame.whole.clone();
+    let mut fluids: Vec<FluidMaterial> = materials.iter().map(|m| m.fluid.clone()).collect();
+    let find = |fluids: &[FluidMaterial], name: &str| fluids.iter().position(|f| f.name == name);
+    let mut regions = Vec::new();
+    let mut region_spans = Vec::new();
+    for (k, (mat, shape, sp)) in slides.iter().enumerate() {
+        if rigids.iter().any(|r| &r.0 == mat) {
+            continue;
+        }
+        if let Some(m) = motions.get(&k) {
+            return cx.err(
+                span(m),
+                format!("`{mat}` is a fluid; only a rigid slide takes a motion"),
+                "declare the material rigid: material block { rigid density 2000 kg/m3 }, or drop the { ... }",
+            );
+        }
+        let m = match find(&fluids, mat) {
+            Some(m) => m,
+            None => {
+                let known: Vec<&str> = fluids
+                    .iter()
+                    .map(|f| f.name.as_str())
+                    .chain(rigids.iter().map(|r| r.0.as_str()))
+                    .collect();
+                return cx.err(
+                    sp.clone(),
+                    format!("undefined material `{mat}`"),
+                    if known.is_empty() {
+                        "define it with `material NAME { newtonian density ... }` first".to_string()
+                    } else {
+                        format!("materials: {}", known.join(", "))
+                    },
+                );
+            }
+        };
+        regions.push(FluidRegion {
+            material: m,
+            shape: shape.clone(),
+        });
+        region_spans.push(sp.clone());
+    }
+    if let Some((level, mat, sp)) = water {
+        let m = match mat {
+            Some((name, msp)) => match find(&fluids, name) {
+                Some(m) => m,
+                None => {
+                    return cx.err(
+                        msp.clone(),
+                        format!("undefined material `{name}`"),
+                        "define it with `material NAME { newtonian density ... }`",
+                    );
+                }
+            },
+            None => match find(&fluids, "water") {
+                Some(m) => m,
+                None => {
+                    defaults.push(format!(
+                        "material water {{ newtonian density {} kg/m3 viscosity {} Pa.s }}",
+                        DEFAULT_WATER.0, DEFAULT_WATER.1
+                    ));
+                    fluids.push(FluidMaterial {
+                        name: "water".into(),
+                        density: DEFAULT_WATER.0,
+                        viscosity: DEFAULT_WATER.1,
+                        bingham: None,
+                    });
+                    fluids.len() - 1
+                }
+            },
+        };
+        if *level <= domain.min[dim - 1] {
+            return cx.err(
+                sp.clone(),
+                "the water level is at or below the bottom of the domain",
+                "raise the level or lower the domain",
+            );
+        }
+        let filled = slidewave_core::geometry::filled_level(*level, dp);
+        if (filled - level).abs() > 1e-9 * dp.max(level.abs()) {
+            defaults.push(format!(
+                "note: water level {level} m fills to {filled:.6} m on the particle lattice (spacing {dp} m: levels fill in whole spacings); the initial pressure starts from {filled:.6} m"
+            ));
+        }
+        regions.push(FluidRegion {
+            material: m,
+            shape: RegionShape::BelowLevel(*level),
+        });
+        region_spans.push(sp.clone());
+    }
+    for r in rigids {
+        if !slides.iter().any(|s| s.0 == r.0) {
+            let (line, _) = crate::error::line_col(cx.src, r.2.start);
+            defaults.push(format!(
+                "note: material {} (line {line}) is defined but not used",
+                r.0
+            ));
+        }
+    }
+    if regions.is_empty() {
+        return cx.err(
+            whole,
+            "the scenario has no fluid",
+            "add `water level ...` or a `region MATERIAL SHAPE`",
+        );
+    }
+    for m in materials {
+        if !regions
+            .iter()
+            .any(|r| fluids[r.material].name == m.fluid.name)
+        {
+            let (line, _) = crate::error::line_col(cx.src, m.span.start);
+            defaults.push(format!(
+                "note: material {} (line {line}) is defined but not used",
+                m.fluid.name
+            ));
+        }
+    }
+
+    Ok((fluids, regions, region_spans))
+}

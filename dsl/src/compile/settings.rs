@@ -1,0 +1,182 @@
+//! The `set KEY VALUE` statements: numerical settings of the scene, each checked against
+//! its range.
+
+use super::{Ctx, span};
+use crate::Rule;
+use crate::error::Result;
+use crate::units::{self, NONE, describe};
+use pest::iterators::Pair;
+use slidewave_core::scene::{Numerics, PressureScheme, Shifting, ViscousSolver, WallModel};
+use std::ops::Range;
+
+pub(super) fn set(
+    cx: &mut Ctx,
+    n: &mut Numerics,
+    key: (String, Range<usize>),
+    val: Pair<Rule>,
+) -> Result<()> {
+    let vsp = span(&val);
+    if val.as_rule() == Rule::word {
+        let word = val.as_str();
+        return match (key.0.as_str(), word) {
+            ("wall_model", "repulsive") => {
+                n.wall_model = WallModel::Repulsive;
+                Ok(())
+            }
+            ("wall_model", "dummy") => {
+                n.wall_model = WallModel::Dummy;
+                Ok(())
+            }
+            ("wall_model", _) => cx.err(
+                vsp,
+                format!("unknown wall model `{word}`"),
+                "set wall_model dummy (or repulsive)",
+            ),
+            ("viscosity", "auto") => {
+                n.viscous_solver = ViscousSolver::Auto;
+                Ok(())
+            }
+            ("viscosity", "explicit") => {
+                n.viscous_solver = ViscousSolver::Explicit;
+                Ok(())
+            }
+            ("viscosity", "implicit") => {
+                n.viscous_solver = ViscousSolver::Implicit;
+                Ok(())
+            }
+            ("viscosity", _) => cx.err(
+                vsp,
+                format!("unknown viscosity solver `{word}`"),
+                "set viscosity implicit (or explicit, auto)",
+            ),
+            ("shifting", "auto") => {
+                n.shifting = Shifting::Auto;
+                Ok(())
+            }
+            ("shifting", "on") => {
+                n.shifting = Shifting::On;
+                Ok(())
+            }
+            ("shifting", "off") => {
+                n.shifting = Shifting::Off;
+                Ok(())
+            }
+            ("scheme", "classic") => {
+                n.pressure_scheme = PressureScheme::Classic;
+                Ok(())
+            }
+            ("scheme", "riemann") => {
+                n.pressure_scheme = PressureScheme::Riemann;
+                Ok(())
+            }
+            ("scheme", _) => cx.err(
+                vsp,
+                format!("`scheme` is classic or riemann, not `{word}`"),
+                "set scheme riemann (or classic)",
+            ),
+            ("shifting", _) => cx.err(
+                vsp,
+                format!("`shifting` is on, off or auto, not `{word}`"),
+                "set shifting on (or off, auto)",
+            ),
+            _ => cx.err(
+                vsp,
+                format!("`{}` takes a number", key.0),
+                "only wall_model (repulsive, dummy), viscosity (auto, explicit, implicit), shifting (auto, on, off) and scheme (classic, riemann) take a word",
+            ),
+        };
+    }
+    if ["wall_model", "viscosity", "shifting", "scheme"].contains(&key.0.as_str()) {
+        return cx.err(
+            vsp,
+            format!("{} takes a word, not a number", key.0),
+            match key.0.as_str() {
+                "wall_model" => "set wall_model dummy",
+                "viscosity" => "set viscosity implicit",
+                "scheme" => "set scheme riemann",
+                _ => "set shifting on (the coefficient is `set shifting_coef 2`)",
+            },
+        );
+    }
+    match key.0.as_str() {
+        "cfl" => n.cfl = cx.positive(val, NONE, "cfl", "set cfl 0.25")?,
+        "force_coef" => {
+            n.force_coef = cx.positive(val, NONE, "force_coef", "set force_coef 0.25")?
+        }
+        "viscous_coef" => {
+            n.viscous_coef = cx.positive(val, NONE, "viscous_coef", "set viscous_coef 0.125")?
+        }
+        "sound_speed_factor" => {
+            n.sound_speed_factor =
+                cx.positive(val, NONE, "sound_speed_factor", "set sound_speed_factor 10")?
+        }
+        "delta" => {
+            let v = cx.expect(val, NONE, "delta", "set delta 0.1")?;
+            if !(0.0..=1.0).contains(&v) {
+                return cx.err(vsp, "delta must be between 0 and 1", "set delta 0.1");
+            }
+            n.delta = v;
+        }
+        "artificial_viscosity" => {
+            let v = cx.expect(
+                val,
+                NONE,
+                "artificial_viscosity",
+                "set artificial_viscosity 0.01",
+            )?;
+            if !(0.0..=1.0).contains(&v) {
+                return cx.err(
+                    vsp,
+                    "artificial_viscosity must be between 0 and 1",
+                    "set artificial_viscosity 0.01",
+                );
+            }
+            n.artificial_viscosity = v;
+        }
+        "shifting_coef" => {
+            let v = cx.expect(val, NONE, "shifting_coef", "set shifting_coef 2")?;
+            if !(v.is_finite() && v > 0.0 && v <= 10.0) {
+                return cx.err(
+                    vsp,
+                    "shifting_coef must be above 0 and at most 10 (1 to 6 are usual)",
+                    "set shifting_coef 2 (or `set shifting off`)",
+                );
+            }
+            n.shifting_coef = v;
+        }
+        "max_excluded" => {
+            let v = cx.expect(val, NONE, "max_excluded", "set max_excluded 1 %")?;
+            if !(0.0..=1.0).contains(&v) {
+                return cx.err(
+                    vsp,
+                    "max_excluded is a share of the fluid mass, from 0 % to 100 %",
+                    "set max_excluded 1 %",
+                );
+            }
+            n.max_excluded = v;
+        }
+        "max_speed" => {
+            n.max_speed =
+                Some(cx.positive(val, units::SPEED, "max_speed", "set max_speed 3 m/s")?)
+        }
+        "wall_repulsion" => {
+            let sp = span(&val);
+            let q = cx.value(val)?;
+            if q.dim != units::SPECIFIC_ENERGY || q.value <= 0.0 {
+                return cx.err(
+                    sp,
+                    format!(
+                        "wall_repulsion needs a positive squared speed, got {}",
+                        describe(q.dim)
+                    ),
+                    "set wall_repulsion 10 m/s * 1 m/s",
+                );
+            }
+            n.wall_repulsion = Some(q.value);
+        }
+        other => {
+            return cx.err(key.1, format!("unknown setting `{other}`"), "settings: cfl, force_coef, viscous_coef, sound_speed_factor, delta, artificial_viscosity, max_speed, max_excluded, shifting, shifting_coef, scheme, wall_repulsion, wall_model, viscosity");
+        }
+    }
+    Ok(())
+}
