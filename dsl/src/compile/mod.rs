@@ -591,79 +591,11 @@ fn read<'i>(
             Rule::domain_st => {
                 cx.once("domain", &st_for_err)?;
                 let d = dim_of(&dimension, cx, &st_for_err)?;
-                let a = cx.point(
-                    next().ok_or_else(|| {
-                        ScenarioError::at(src, sp.clone(), "missing corner", None)
-                    })?,
-                    d,
-                )?;
-                let b = cx.point(
-                    next().ok_or_else(|| {
-                        ScenarioError::at(src, sp.clone(), "missing corner", None)
-                    })?,
-                    d,
-                )?;
-                if (0..d).any(|k| a[k] >= b[k]) {
-                    return cx.err(
-                        sp,
-                        "the domain's first corner must be below the second on every axis",
-                        "write the lower-left corner first: domain (0, 0) (4, 1.5)",
-                    );
-                }
-                let mut sides = Vec::new();
-                if let Some(w) = next() {
-                    for s in w.kids() {
-                        let side = s.as_str().trim().to_string();
-                        if d == 2 && (side == "front" || side == "back") {
-                            return cx.err(
-                                span(&s),
-                                "front and back walls exist only in 3D",
-                                "2D sides: left, right, bottom, top",
-                            );
-                        }
-                        sides.push(side);
-                    }
-                }
-                domain = Some((Aabb::new(&a, &b), sides, sp));
+                domain = Some(domain_statement(cx, st_for_err, d)?);
             }
             Rule::bathymetry_st => {
                 let d = dim_of(&dimension, cx, &st_for_err)?;
-                let what = next().ok_or_else(|| {
-                    ScenarioError::at(src, sp.clone(), "missing bathymetry", None)
-                })?;
-                let wall = match what.as_rule() {
-                    Rule::polyline => {
-                        if d != 2 {
-                            return cx.err(
-                                span(&what),
-                                "a polyline bathymetry is 2D",
-                                "in 3D read a grid: bathymetry from \"site.asc\"",
-                            );
-                        }
-                        let pts = cx.points2(what.kids())?;
-                        if pts.len() < 2 {
-                            return cx.err(
-                                sp,
-                                "a polyline needs at least two points",
-                                "bathymetry polyline (0, 1) (4, 0)",
-                            );
-                        }
-                        Wall::Polyline(pts)
-                    }
-                    _ => {
-                        let s = what.kids().next().ok_or_else(|| {
-                            ScenarioError::at(src, sp.clone(), "missing file name", None)
-                        })?;
-                        let ssp = span(&s);
-                        let fname = s
-                            .kids()
-                            .next()
-                            .map(|t| t.as_str().to_string())
-                            .unwrap_or_default();
-                        read_bathymetry(cx, &fname, d, ssp)?
-                    }
-                };
-                beds.push((wall, sp));
+                beds.push(bathymetry_statement(cx, st_for_err, d)?);
             }
             Rule::water_st => {
                 cx.once("water", &st_for_err)?;
@@ -853,6 +785,92 @@ fn walls(st: &Statements, frame: &Frame) -> (Vec<DomainWall>, Vec<Wall>) {
     walls.extend(beds.iter().map(|(w, _)| w.clone()));
 
     (domain_walls, walls)
+}
+
+/// A `domain` statement in `d` dimensions: its box, the sides with walls, its span.
+fn domain_statement(
+    cx: &Ctx,
+    st: Pair<Rule>,
+    d: usize,
+) -> Result<(Aabb, Vec<String>, Range<usize>)> {
+    let src = cx.src;
+    let sp = span(&st);
+    let mut it = st.kids();
+    let mut next = || it.next();
+    let a = cx.point(
+        next().ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing corner", None))?,
+        d,
+    )?;
+    let b = cx.point(
+        next().ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing corner", None))?,
+        d,
+    )?;
+    if (0..d).any(|k| a[k] >= b[k]) {
+        return cx.err(
+            sp,
+            "the domain's first corner must be below the second on every axis",
+            "write the lower-left corner first: domain (0, 0) (4, 1.5)",
+        );
+    }
+    let mut sides = Vec::new();
+    if let Some(w) = next() {
+        for s in w.kids() {
+            let side = s.as_str().trim().to_string();
+            if d == 2 && (side == "front" || side == "back") {
+                return cx.err(
+                    span(&s),
+                    "front and back walls exist only in 3D",
+                    "2D sides: left, right, bottom, top",
+                );
+            }
+            sides.push(side);
+        }
+    }
+    Ok((Aabb::new(&a, &b), sides, sp))
+}
+
+/// A `bathymetry` statement in `d` dimensions: a 2D polyline or a file read as a wall.
+fn bathymetry_statement(cx: &Ctx, st: Pair<Rule>, d: usize) -> Result<(Wall, Range<usize>)> {
+    let src = cx.src;
+    let sp = span(&st);
+    let mut it = st.kids();
+    let mut next = || it.next();
+    let what =
+        next().ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing bathymetry", None))?;
+    let wall = match what.as_rule() {
+        Rule::polyline => {
+            if d != 2 {
+                return cx.err(
+                    span(&what),
+                    "a polyline bathymetry is 2D",
+                    "in 3D read a grid: bathymetry from \"site.asc\"",
+                );
+            }
+            let pts = cx.points2(what.kids())?;
+            if pts.len() < 2 {
+                return cx.err(
+                    sp,
+                    "a polyline needs at least two points",
+                    "bathymetry polyline (0, 1) (4, 0)",
+                );
+            }
+            Wall::Polyline(pts)
+        }
+        _ => {
+            let s = what
+                .kids()
+                .next()
+                .ok_or_else(|| ScenarioError::at(src, sp.clone(), "missing file name", None))?;
+            let ssp = span(&s);
+            let fname = s
+                .kids()
+                .next()
+                .map(|t| t.as_str().to_string())
+                .unwrap_or_default();
+            read_bathymetry(cx, &fname, d, ssp)?
+        }
+    };
+    Ok((wall, sp))
 }
 
 #[cfg(test)]
