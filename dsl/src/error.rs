@@ -4,6 +4,9 @@
 use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, MietteDiagnostic, NamedSource};
 use std::ops::Range;
 
+/// Longest source line shown whole in a report (characters, counted as bytes).
+const MAX_SHOWN_LINE: usize = 1000;
+
 /// A problem in a scenario, located in its source.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ScenarioError {
@@ -63,22 +66,61 @@ impl ScenarioError {
     /// Renders the error as a boxed report with file:line:column, the source lines, a caret
     /// under the span, and the hint. Colours are off unless `color`.
     pub fn render(&self, file_name: &str, src: &str, color: bool) -> String {
+        // The renderer cannot show a column past 65,535 (and a line that long says nothing
+        // on a terminal): a long line is shown as a window around the error instead.
+        let line_start = src[..self.span.start.min(src.len())]
+            .rfind('\n')
+            .map_or(0, |i| i + 1);
+        let line_end = src[line_start..]
+            .find('\n')
+            .map_or(src.len(), |i| line_start + i);
+        if line_end - line_start > MAX_SHOWN_LINE {
+            return self.render_window(file_name, src, line_start..line_end, color);
+        }
+        self.render_in(file_name, file_name, src, self.span.clone(), color)
+    }
+
+    /// The report over a window of the long line `line` (about 80 characters either side of
+    /// the error), with the real line and column in the message.
+    fn render_window(&self, file_name: &str, src: &str, line: Range<usize>, color: bool) -> String {
+        let floor = |mut i: usize| {
+            while !src.is_char_boundary(i) {
+                i -= 1;
+            }
+            i
+        };
+        let from = floor(self.span.start.saturating_sub(80).max(line.start));
+        let to = floor((self.span.start + 80).min(line.end));
+        let window = format!("…{}…", &src[from..to]);
+        let start = self.span.start - from + '…'.len_utf8();
+        let end = (self.span.end.min(to) - from + '…'.len_utf8()).max(start);
+        let excerpt = format!("{file_name}, excerpt of line {}", self.line);
+        self.render_in(file_name, &excerpt, &window, start..end, color)
+    }
+
+    /// The report of this error over `src` (shown as `source_name`), with its label at
+    /// `span` of `src`.
+    fn render_in(
+        &self,
+        file_name: &str,
+        source_name: &str,
+        src: &str,
+        span: Range<usize>,
+        color: bool,
+    ) -> String {
         let mut diag = MietteDiagnostic::new(format!(
             "{} ({}:{}:{})",
             self.message, file_name, self.line, self.column
         ));
-        let len = (self.span.end - self.span.start)
+        let len = (span.end - span.start)
             .max(1)
-            .min(src.len().saturating_sub(self.span.start).max(1));
-        diag = diag.with_label(LabeledSpan::at(
-            self.span.start..self.span.start + len,
-            "here",
-        ));
+            .min(src.len().saturating_sub(span.start).max(1));
+        diag = diag.with_label(LabeledSpan::at(span.start..span.start + len, "here"));
         if let Some(h) = &self.help {
             diag = diag.with_help(h.clone());
         }
         let report = miette::Report::new(diag)
-            .with_source_code(NamedSource::new(file_name, src.to_string()));
+            .with_source_code(NamedSource::new(source_name, src.to_string()));
         let theme = if color {
             GraphicalTheme::unicode()
         } else {

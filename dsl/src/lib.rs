@@ -6,6 +6,7 @@ mod compile;
 pub mod error;
 mod eval;
 pub mod files;
+mod limits;
 pub mod units;
 
 pub use compile::{CompileOptions, DEFAULT_GRAVITY, DEFAULT_WATER, MIN_PARTICLES_ACROSS, Scenario};
@@ -44,6 +45,7 @@ fn friendly(rule: &Rule) -> String {
 
 /// Parses and compiles a scenario's text.
 pub fn compile(src: &str, opts: &CompileOptions) -> Result<Scenario, ScenarioError> {
+    limits::check(src)?;
     let mut pairs = ScenarioParser::parse(Rule::file, src).map_err(|e| {
         let e = e.renamed_rules(friendly);
         let (start, end) = match e.location {

@@ -625,3 +625,41 @@ fn a_bad_spacing_override_is_refused_at_the_spacing_line() {
         }
     }
 }
+
+/// Inputs that used to crash the process: 15,000 signs or 20,000 powers overflowed the stack,
+/// and an error past column 65,535 panicked inside the renderer. Now each is a located error
+/// that renders.
+#[test]
+fn deep_and_long_inputs_give_located_errors() {
+    let base = "dimension 2\nspacing 5 cm\nduration 1 s\ndomain (0,0) (2, 1)\nwater level 0.5 m\n";
+    for (expr, needle) in [
+        (format!("{}1", "-".repeat(15_000)), "signs"),
+        (
+            format!("{}1{}", "abs(".repeat(5_000), ")".repeat(5_000)),
+            "parentheses",
+        ),
+        (vec!["1"; 20_000].join("^"), "powers"),
+    ] {
+        let src = format!("{base}let a = {expr}\n");
+        let e = fails(&src);
+        assert_eq!(e.line, 6, "{e}");
+        assert!(
+            e.message.contains("nested too deeply") && e.message.contains(needle),
+            "{e}"
+        );
+        assert!(e.render("t.sw", &src, false).contains("nested too deeply"));
+    }
+    // A unit error at the end of a polyline 150,000 characters long.
+    let points: Vec<String> = (0..12_000).map(|i| format!("({i}, 0.1)")).collect();
+    let src = format!(
+        "{base}bathymetry polyline {} (1, 0.1 kg)\n",
+        points.join(" ")
+    );
+    let e = fails(&src);
+    assert!(e.column > 65_535, "{e}");
+    let shown = e.render("t.sw", &src, false);
+    assert!(
+        shown.contains("excerpt of line 6") && shown.contains("0.1 kg"),
+        "{shown}"
+    );
+}
