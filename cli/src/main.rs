@@ -52,9 +52,30 @@ struct ThreadsArg {
 }
 
 impl ThreadsArg {
-    fn get(self) -> usize {
-        self.threads.map_or_else(default_threads, NonZeroUsize::get)
+    /// The thread count, refused above `MAX_THREADS_PER_CORE` times the machine's cores.
+    fn get(self) -> Result<usize, ExitCode> {
+        match self.threads {
+            None => Ok(default_threads()),
+            Some(n) => checked_threads(n.get()),
+        }
     }
+}
+
+/// Most worker threads per core of the machine: more only add switching.
+const MAX_THREADS_PER_CORE: usize = 4;
+
+/// `n` threads, or exit code 2 with the limit when it is above `MAX_THREADS_PER_CORE`
+/// times the cores.
+fn checked_threads(n: usize) -> Result<usize, ExitCode> {
+    let limit = MAX_THREADS_PER_CORE * default_threads();
+    if n > limit {
+        eprintln!(
+            "error: --threads {n} is more than {MAX_THREADS_PER_CORE} per core of this machine ({} cores); give at most {limit}",
+            default_threads()
+        );
+        return Err(ExitCode::from(2));
+    }
+    Ok(n)
 }
 
 /// `--spacing`, shared by every command that reads a scenario or builds a case.
@@ -143,10 +164,15 @@ impl GridArgs {
             eprintln!("error: --spacings must be positive numbers of metres");
             return Err(ExitCode::from(2));
         }
+        let threads = self
+            .threads
+            .iter()
+            .map(|t| checked_threads(t.get()))
+            .collect::<Result<Vec<_>, _>>()?;
         Ok(bench::Grid {
             spacings: self.spacings.clone(),
             precisions: self.precisions.clone(),
-            threads: self.threads.iter().map(|t| t.get()).collect(),
+            threads,
         })
     }
 }
@@ -261,9 +287,9 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Run { file, run, limit } => {
-            let until = match run.until.get() {
-                Ok(t) => t,
-                Err(code) => return code,
+            let (until, threads) = match (run.until.get(), run.threads.get()) {
+                (Ok(t), Ok(n)) => (t, n),
+                (Err(code), _) | (_, Err(code)) => return code,
             };
             let inputs = scenario_cmd::Inputs {
                 file,
@@ -274,7 +300,7 @@ fn main() -> ExitCode {
                 &inputs,
                 &run.output.out,
                 run.precision.precision,
-                run.threads.get(),
+                threads,
                 until,
                 run.output.quiet,
             )
@@ -293,15 +319,15 @@ fn main() -> ExitCode {
             scenario_cmd::check(&inputs, precision.precision)
         }
         Command::Example { name, run } => {
-            let until = match run.until.get() {
-                Ok(t) => t,
-                Err(code) => return code,
+            let (until, threads) = match (run.until.get(), run.threads.get()) {
+                (Ok(t), Ok(n)) => (t, n),
+                (Err(code), _) | (_, Err(code)) => return code,
             };
             examples::run(
                 name,
                 &run.output.out,
                 run.precision.precision.unwrap_or(Precision::F64),
-                run.threads.get(),
+                threads,
                 run.spacing.spacing,
                 until,
                 run.output.quiet,
@@ -351,7 +377,10 @@ fn main() -> ExitCode {
                     }
                 }
             }
-            study::viscosity(&scene, precision, &at, threads.get(), &solvers)
+            match threads.get() {
+                Ok(n) => study::viscosity(&scene, precision, &at, n, &solvers),
+                Err(code) => code,
+            }
         }
     }
 }

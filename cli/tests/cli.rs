@@ -271,15 +271,30 @@ fn shared_flags_refuse_bad_values_in_every_command() {
         vec![
             "study".into(),
             "viscosity".into(),
-            sw.into(),
+            sw.clone().into(),
             "--threads".into(),
             "0".into(),
+        ],
+        // More threads than a few per core are refused, not spawned.
+        vec![
+            "run".into(),
+            sw.clone().into(),
+            "--threads".into(),
+            "100000".into(),
+        ],
+        vec!["bench".into(), "--threads".into(), "1,100000".into()],
+        vec![
+            "study".into(),
+            "viscosity".into(),
+            sw.into(),
+            "--threads".into(),
+            "100000".into(),
         ],
     ];
     for args in cases {
         let mut cmd = bin();
         cmd.args(&args);
-        if args[0] != "study" {
+        if args[0] == "run" || args[0] == "example" {
             cmd.arg("--out").arg(&out_dir);
         }
         let out = cmd.output().expect("runs");

@@ -3,6 +3,38 @@
 
 use slidewave_core::scene::HeightField;
 
+/// Largest data file read (bytes): a 50-million-value grid with its text.
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
+
+/// Reads a data file as text: only a regular file (a device such as `/dev/zero` or a named
+/// pipe is refused before reading), at most `MAX_FILE_BYTES` counted while reading (not
+/// from the file's reported size alone), UTF-8, with a leading byte-order mark dropped.
+pub fn read_data_file(path: &std::path::Path) -> Result<String, String> {
+    use std::io::Read;
+    let meta = std::fs::metadata(path).map_err(|e| e.to_string())?;
+    if !meta.is_file() {
+        return Err("not a regular file (a device, a pipe or a folder)".into());
+    }
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| e.to_string())?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(format!("larger than {} MiB", MAX_FILE_BYTES >> 20));
+    }
+    let mut text = String::from_utf8(bytes).map_err(|e| {
+        format!(
+            "not UTF-8 text (byte {} is not)",
+            e.utf8_error().valid_up_to()
+        )
+    })?;
+    if text.starts_with('\u{feff}') {
+        text.drain(..'\u{feff}'.len_utf8());
+    }
+    Ok(text)
+}
+
 /// Largest number of values a bathymetry file may hold.
 pub const MAX_VALUES: usize = 50_000_000;
 

@@ -37,6 +37,7 @@ pub fn check(src: &str) -> Result<()> {
     };
     let (mut depth, mut signs, mut powers) = (0usize, 0usize, 0usize);
     let (mut in_comment, mut in_string) = (false, false);
+    let bytes = src.as_bytes();
     for (i, c) in src.char_indices() {
         if in_comment {
             if c == '\n' {
@@ -51,6 +52,7 @@ pub fn check(src: &str) -> Result<()> {
         }
         match c {
             '#' => in_comment = true,
+            '/' if bytes.get(i + 1) == Some(&b'/') => in_comment = true,
             '"' => in_string = true,
             '\n' => powers = 0,
             '(' => {
@@ -100,6 +102,8 @@ mod tests {
         assert!(e.message.contains("powers"), "{e}");
         // What scenarios write passes, comments and strings are not counted.
         check("let a = -(-(2 ^ 3) - +1) # ((((((((( ---------------------\n").expect("plain");
+        check("let a = 1 // ((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((\n")
+            .expect("comment");
         check(&format!("bathymetry from \"{}\"\n", "(".repeat(100))).expect("string");
     }
 }

@@ -663,3 +663,33 @@ fn deep_and_long_inputs_give_located_errors() {
         "{shown}"
     );
 }
+
+/// Byte-order marks and files that are not files: a BOM before a scenario is skipped, a BOM
+/// before a header-less transect no longer hides its first row, and a device (`/dev/zero`
+/// grew memory without bound) is refused at the statement before anything is read.
+#[test]
+fn byte_order_marks_and_devices() {
+    let base = "dimension 2\nspacing 5 cm\nduration 1 s\ndomain (0,0) (2, 1)\nwater level 0.5 m\n";
+    let s = ok(&format!("\u{feff}{base}"));
+    assert_eq!(s.scene.dimension, 2);
+    let dir = std::env::temp_dir().join(format!("sw-dsl-bom-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("tmp");
+    std::fs::write(dir.join("bed.csv"), "\u{feff}0, 0.3\n1, 0.2\n2, 0.1\n").expect("write");
+    let opts = CompileOptions {
+        base_dir: dir.clone(),
+        ..CompileOptions::default()
+    };
+    let src = format!("{base}bathymetry from \"bed.csv\"\n");
+    let s = compile(&src, &opts).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        matches!(s.scene.walls.last(), Some(Wall::Polyline(p)) if p.len() == 3 && p[0] == [0.0, 0.3]),
+        "{:?}",
+        s.scene.walls.last()
+    );
+    if std::path::Path::new("/dev/zero").exists() {
+        let e = fails(&format!("{base}bathymetry from \"/dev/zero\"\n"));
+        assert_eq!((e.line, e.column), (6, 17), "{e}");
+        assert!(e.message.contains("not a regular file"), "{e}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

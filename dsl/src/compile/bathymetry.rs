@@ -3,7 +3,7 @@
 
 use super::Ctx;
 use crate::error::{Result, ScenarioError};
-use crate::files::{read_esri_ascii, read_transect, read_xyz};
+use crate::files::{read_data_file, read_esri_ascii, read_transect, read_xyz};
 use slidewave_core::scene::Wall;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -14,27 +14,12 @@ pub(super) fn read_bathymetry(cx: &Ctx, fname: &str, dim: usize, sp: Range<usize
     } else {
         cx.opts.base_dir.join(fname)
     };
-    let meta = std::fs::metadata(&path).map_err(|e| {
+    let text = read_data_file(&path).map_err(|e| {
         ScenarioError::at(
             cx.src,
             sp.clone(),
             format!("cannot read `{}`: {e}", path.display()),
-            Some("file names are relative to the scenario file's folder".into()),
-        )
-    })?;
-    if meta.len() > 2_000_000_000 {
-        return cx.err(
-            sp,
-            format!("`{}` is larger than 2 GB", path.display()),
-            "crop the bathymetry to the domain first",
-        );
-    }
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        ScenarioError::at(
-            cx.src,
-            sp.clone(),
-            format!("cannot read `{}` as text: {e}", path.display()),
-            Some("bathymetry files are plain text (CSV or ESRI ASCII grid)".into()),
+            Some("bathymetry files are plain text (CSV or ESRI ASCII grid), relative to the scenario file's folder".into()),
         )
     })?;
     let ext = path

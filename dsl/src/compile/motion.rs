@@ -4,7 +4,7 @@
 use super::{Ctx, Kids, span};
 use crate::Rule;
 use crate::error::{Result, ScenarioError};
-use crate::files::read_transect;
+use crate::files::{read_data_file, read_transect};
 use crate::units::{self, NONE};
 use pest::iterators::Pair;
 use slidewave_core::scene::{Aabb, BodyMotion, PrescribedLaw, RegionShape, Wall};
@@ -108,7 +108,7 @@ pub(super) fn body_motion(
                 } else {
                     cx.opts.base_dir.join(&fname)
                 };
-                let text = std::fs::read_to_string(&path).map_err(|e| {
+                let text = read_data_file(&path).map_err(|e| {
                     ScenarioError::at(
                         cx.src,
                         fsp.clone(),
