@@ -3,6 +3,7 @@
 
 mod bench;
 mod examples;
+mod output_dir;
 mod progress;
 mod scenario_cmd;
 mod solve;
@@ -116,6 +117,10 @@ struct OutputArgs {
     /// No progress display.
     #[arg(long)]
     quiet: bool,
+    /// Use an output folder that holds files: the files an earlier run wrote there (run.json,
+    /// CSVs, .vtu, .pvd, the scenario copy) are removed first; other files stay.
+    #[arg(long)]
+    overwrite: bool,
 }
 
 /// The flags of a command that runs one scene with output: `run` and `example`.
@@ -298,7 +303,7 @@ fn main() -> ExitCode {
             };
             scenario_cmd::run(
                 &inputs,
-                &run.output.out,
+                (&run.output.out, run.output.overwrite),
                 run.precision.precision,
                 threads,
                 until,
@@ -323,6 +328,9 @@ fn main() -> ExitCode {
                 (Ok(t), Ok(n)) => (t, n),
                 (Err(code), _) | (_, Err(code)) => return code,
             };
+            if let Err(code) = output_dir::prepare(&run.output.out, run.output.overwrite) {
+                return code;
+            }
             examples::run(
                 name,
                 &run.output.out,

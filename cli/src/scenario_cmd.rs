@@ -84,7 +84,7 @@ pub fn precision_of(flag: Option<Precision>, scenario: &Scenario) -> Precision {
 /// `slidewave run`.
 pub fn run(
     inputs: &Inputs,
-    out: &Path,
+    (out, overwrite): (&Path, bool),
     precision: Option<Precision>,
     threads: usize,
     until: Option<f64>,
@@ -98,9 +98,9 @@ pub fn run(
     if let Some(t) = until {
         scene.duration = t;
     }
-    if let Err(e) = std::fs::create_dir_all(out) {
-        eprintln!("error: cannot create {}: {e}", out.display());
-        return ExitCode::from(1);
+    // Only a scenario that compiled may clear an earlier run's output.
+    if let Err(code) = crate::output_dir::prepare(out, overwrite) {
+        return code;
     }
     let copy = out.join(
         inputs

@@ -306,3 +306,51 @@ fn shared_flags_refuse_bad_values_in_every_command() {
         );
     }
 }
+
+/// An output folder that holds files is refused (exit 2, with the hint) unless
+/// `--overwrite`, which removes the earlier run's files first: a shorter run no longer
+/// leaves the longer run's snapshots beside its own, and other files stay.
+#[test]
+fn an_output_folder_with_files_is_refused_unless_overwrite() {
+    let d = tmp("overwrite");
+    let sw = scenario("dam-break-2d.sw");
+    let run = |extra: &[&str]| {
+        bin()
+            .args([
+                "run".as_ref(),
+                sw.as_os_str(),
+                "--out".as_ref(),
+                d.as_os_str(),
+            ])
+            .args(["--spacing", "0.08", "--quiet"])
+            .args(extra)
+            .output()
+            .expect("runs")
+    };
+    let first = run(&["--until", "0.2"]);
+    assert_eq!(first.status.code(), Some(0));
+    let vtus = |d: &PathBuf| {
+        std::fs::read_dir(d)
+            .expect("dir")
+            .filter(|e| {
+                e.as_ref()
+                    .is_ok_and(|e| e.file_name().to_string_lossy().ends_with(".vtu"))
+            })
+            .count()
+    };
+    let long = vtus(&d);
+    std::fs::write(d.join("notes.txt"), "mine").expect("write");
+    let again = run(&["--until", "0.05"]);
+    let err = String::from_utf8_lossy(&again.stderr);
+    assert_eq!(again.status.code(), Some(2), "{err}");
+    assert!(err.contains("--overwrite"), "{err}");
+    let over = run(&["--until", "0.05", "--overwrite"]);
+    assert_eq!(over.status.code(), Some(0));
+    let short = vtus(&d);
+    assert!(
+        short < long,
+        "{short} snapshots after overwrite, {long} before"
+    );
+    assert!(d.join("notes.txt").exists());
+    let _ = std::fs::remove_dir_all(&d);
+}
