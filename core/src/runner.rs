@@ -85,9 +85,17 @@ pub struct Progress {
 /// Why a run stopped early.
 #[derive(Debug, Error)]
 pub enum RunError {
-    /// Writing output failed.
-    #[error("output error: {0}")]
-    Io(#[from] std::io::Error),
+    /// Writing output failed: the file (or the operation, with the file in `source`), when
+    /// in simulated time, and the system's error.
+    #[error("output error at t = {time} s ({file}): {source}")]
+    Io {
+        /// The output file (or folder) the write was for.
+        file: String,
+        /// Simulated time of the failure (s).
+        time: f64,
+        /// The system's error.
+        source: std::io::Error,
+    },
     /// The thread pool could not be created.
     #[error("could not start {threads} worker threads: {message}")]
     Threads {
@@ -134,7 +142,25 @@ pub fn run<T: Real, const D: usize>(
             threads: opts.threads,
             message: e.to_string(),
         })?;
-    pool.install(|| run_in_pool(sim, opts, progress))
+    let result = pool.install(|| run_in_pool(sim, opts, progress));
+    if let (Err(e @ RunError::Io { .. }), Some(dir)) = (&result, &opts.out_dir) {
+        // Best effort: the disk that refused the output may refuse this too.
+        let rep = report(
+            sim,
+            rayon::current_num_threads(),
+            0.0,
+            0,
+            format!("failed: {e}"),
+        );
+        let _ = write_string_atomic(&dir.join("run.json"), &to_json(&rep));
+    }
+    result
+}
+
+/// Maps an I/O error of the output `file` at simulated time `time` to [`RunError::Io`].
+fn output_error(file: &std::path::Path, time: f64) -> impl FnOnce(std::io::Error) -> RunError {
+    let file = file.display().to_string();
+    move |source| RunError::Io { file, time, source }
 }
 
 fn run_in_pool<T: Real, const D: usize>(
@@ -147,10 +173,11 @@ fn run_in_pool<T: Real, const D: usize>(
     let stem = file_stem(&sim.name);
     let mut snaps = match &opts.out_dir {
         Some(dir) => {
-            std::fs::create_dir_all(dir)?;
-            write_wall_snapshot(sim, &dir.join(format!("{stem}_walls.vtu")))?;
+            std::fs::create_dir_all(dir).map_err(output_error(dir, sim.time))?;
+            let walls = dir.join(format!("{stem}_walls.vtu"));
+            write_wall_snapshot(sim, &walls).map_err(output_error(&walls, sim.time))?;
             let mut s = Snapshots::new(dir, &stem, !sim.bodies.is_empty());
-            s.write(sim)?;
+            s.write(sim).map_err(output_error(dir, sim.time))?;
             Some(s)
         }
         None => None,
@@ -158,36 +185,42 @@ fn run_in_pool<T: Real, const D: usize>(
     let mut gauges = match &opts.out_dir {
         Some(dir) if !opts.gauges.is_empty() => {
             let names: Vec<String> = sim.bodies.iter().map(|b| b.name.clone()).collect();
-            Some(GaugeWriter::create(
-                &dir.join("gauges.csv"),
-                &opts.gauges,
-                &names,
-                D,
-            )?)
+            let path = dir.join("gauges.csv");
+            Some((
+                GaugeWriter::create(&path, &opts.gauges, &names, D)
+                    .map_err(output_error(&path, sim.time))?,
+                path,
+            ))
         }
         _ => None,
     };
     let mut profiles = match &opts.out_dir {
-        Some(dir) if !opts.profiles.is_empty() => Some(ProfileWriter::create(
-            &dir.join("profiles.csv"),
-            &opts.profiles,
-            &sim.params.material_names,
-        )?),
+        Some(dir) if !opts.profiles.is_empty() => {
+            let path = dir.join("profiles.csv");
+            Some((
+                ProfileWriter::create(&path, &opts.profiles, &sim.params.material_names)
+                    .map_err(output_error(&path, sim.time))?,
+                path,
+            ))
+        }
         _ => None,
     };
     let mut excluded = match &opts.out_dir {
-        Some(dir) => Some(ExcludedWriter::create(
-            &dir.join("excluded.csv"),
-            &sim.params.material_names,
-            D,
-        )?),
+        Some(dir) => {
+            let path = dir.join("excluded.csv");
+            Some((
+                ExcludedWriter::create(&path, &sim.params.material_names, D)
+                    .map_err(output_error(&path, sim.time))?,
+                path,
+            ))
+        }
         None => None,
     };
-    if let Some(g) = gauges.as_mut() {
-        g.sample(sim)?;
+    if let Some((g, path)) = gauges.as_mut() {
+        g.sample(sim).map_err(output_error(path, sim.time))?;
     }
-    if let Some(p) = profiles.as_mut() {
-        p.due(sim)?;
+    if let Some((p, path)) = profiles.as_mut() {
+        p.due(sim).map_err(output_error(path, sim.time))?;
     }
     let gauge_every = opts
         .gauge_every
@@ -200,8 +233,8 @@ fn run_in_pool<T: Real, const D: usize>(
     while sim.time < opts.until {
         let stepped = sim.step(opts.until);
         let newly = sim.exclusions.take_new();
-        if let Some(w) = excluded.as_mut() {
-            w.write(&newly)?;
+        if let Some((w, path)) = excluded.as_mut() {
+            w.write(&newly).map_err(output_error(path, sim.time))?;
         }
         if let Err(error) = stepped {
             // The state the check failed on becomes the series' last frame: it shows where the
@@ -215,7 +248,9 @@ fn run_in_pool<T: Real, const D: usize>(
             }
             let rep = report(sim, threads, wall, count, status);
             if let Some(dir) = &opts.out_dir {
-                write_string_atomic(&dir.join("run.json"), &to_json(&rep))?;
+                let path = dir.join("run.json");
+                write_string_atomic(&path, &to_json(&rep))
+                    .map_err(output_error(&path, sim.time))?;
             }
             return Err(RunError::Health {
                 error,
@@ -225,15 +260,15 @@ fn run_in_pool<T: Real, const D: usize>(
         if let Some(s) = snaps.as_mut()
             && sim.time + 1e-12 >= next_out
         {
-            s.write(sim)?;
+            s.write(sim).map_err(output_error(s.dir(), sim.time))?;
             while next_out <= sim.time + 1e-12 {
                 next_out += every;
             }
         }
-        if let Some(g) = gauges.as_mut()
+        if let Some((g, path)) = gauges.as_mut()
             && sim.time + 1e-12 >= next_gauge
         {
-            g.sample(sim)?;
+            g.sample(sim).map_err(output_error(path, sim.time))?;
             next_gauge = if gauge_every > 0.0 {
                 ((sim.time + 1e-12) / gauge_every)
                     .floor()
@@ -242,8 +277,8 @@ fn run_in_pool<T: Real, const D: usize>(
                 sim.time
             };
         }
-        if let Some(p) = profiles.as_mut() {
-            p.due(sim)?;
+        if let Some((p, path)) = profiles.as_mut() {
+            p.due(sim).map_err(output_error(path, sim.time))?;
         }
         let elapsed = start.elapsed().as_secs_f64();
         progress(&Progress {
@@ -263,13 +298,14 @@ fn run_in_pool<T: Real, const D: usize>(
     if let Some(s) = snaps.as_mut()
         && s.last_time().is_none_or(|t| t < sim.time)
     {
-        s.write(sim)?;
+        s.write(sim).map_err(output_error(s.dir(), sim.time))?;
     }
     let wall = start.elapsed().as_secs_f64();
     let count = snaps.as_ref().map_or(0, |s| s.count);
     let rep = report(sim, threads, wall, count, "completed".into());
     if let Some(dir) = &opts.out_dir {
-        write_string_atomic(&dir.join("run.json"), &to_json(&rep))?;
+        let path = dir.join("run.json");
+        write_string_atomic(&path, &to_json(&rep)).map_err(output_error(&path, sim.time))?;
     }
     Ok(rep)
 }

@@ -140,6 +140,11 @@ pub struct Snapshots {
 }
 
 impl Snapshots {
+    /// The folder the snapshots go to.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
     /// Collections `stem.pvd` (and `stem_bodies.pvd`) in `dir`, empty.
     pub fn new(dir: &Path, stem: &str, with_bodies: bool) -> Self {
         Snapshots {

@@ -17,6 +17,7 @@ mod hard_cases;
 mod heinrich;
 mod hydrostatic;
 mod multiphase;
+mod output_faults;
 mod poiseuille;
 mod rigid_body;
 mod scenarios;
