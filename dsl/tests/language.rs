@@ -308,6 +308,23 @@ fn errors_name_line_and_column() {
     );
     assert_eq!((e.line, e.column), (4, 1), "{e}");
     assert!(e.message.contains("grid cells"), "{}", e.message);
+    // A spacing mistyped as 002 m leaves no layer of water: at the water statement (the
+    // builder used to fail with "no fluid particle could be placed" and no location).
+    let e =
+        fails("dimension 2\nspacing 002 m\nduration 1 s\ndomain (0,0) (2, 1)\nwater level 0.5 m\n");
+    assert_eq!((e.line, e.column), (5, 1), "{e}");
+    assert!(e.message.contains("no particle layer"), "{e}");
+    // Time-step coefficients above the explicit scheme's stability are refused.
+    for (setting, column) in [
+        ("cfl 100", 9),
+        ("viscous_coef 2", 18),
+        ("sound_speed_factor 0.5", 24),
+    ] {
+        let e = fails(&format!(
+            "dimension 2\nspacing 5 cm\nduration 1 s\ndomain (0,0) (2, 1)\nwater level 0.5 m\nset {setting}\n"
+        ));
+        assert_eq!((e.line, e.column), (6, column), "{setting}: {e}");
+    }
     // No gravity and no speed scale: at the gravity line (it used to point at the domain).
     let e = fails(
         "dimension 2\nspacing 5 cm\nduration 1 s\ndomain (0,0) (2, 1)\nwater level 0.5 m\ngravity 0 m/s2\n",

@@ -294,6 +294,21 @@ pub(super) fn resolve(
             );
         }
         let filled = slidewave_core::geometry::filled_level(*level, dp);
+        let floor = domain.min[dim - 1];
+        if filled <= floor + 1e-9 * dp {
+            // Else the builder finds no particle to place and cannot say where.
+            return cx.err(
+                sp.clone(),
+                format!(
+                    "no particle layer fits below the water level {level} m at spacing {dp} m (the lattice's layers stand at odd multiples of {} m)",
+                    0.5 * dp
+                ),
+                format!(
+                    "check the spacing: {:.4} m or finer gives four layers of water",
+                    (level - floor) / 4.0
+                ),
+            );
+        }
         if (filled - level).abs() > 1e-9 * dp.max(level.abs()) {
             defaults.push(format!(
                 "note: water level {level} m fills to {filled:.6} m on the particle lattice (spacing {dp} m: levels fill in whole spacings); the initial pressure starts from {filled:.6} m"

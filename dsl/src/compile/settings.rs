@@ -99,16 +99,34 @@ pub(super) fn set(
         );
     }
     match key.0.as_str() {
-        "cfl" => n.cfl = cx.positive(val, NONE, "cfl", "set cfl 0.25")?,
+        "cfl" => n.cfl = bounded(cx, val, "cfl", (0.0, 1.0), "set cfl 0.25")?,
         "force_coef" => {
-            n.force_coef = cx.positive(val, NONE, "force_coef", "set force_coef 0.25")?
+            n.force_coef = bounded(cx, val, "force_coef", (0.0, 1.0), "set force_coef 0.25")?
         }
         "viscous_coef" => {
-            n.viscous_coef = cx.positive(val, NONE, "viscous_coef", "set viscous_coef 0.125")?
+            n.viscous_coef = bounded(
+                cx,
+                val,
+                "viscous_coef",
+                (0.0, 0.5),
+                "set viscous_coef 0.125",
+            )?
         }
         "sound_speed_factor" => {
-            n.sound_speed_factor =
-                cx.positive(val, NONE, "sound_speed_factor", "set sound_speed_factor 10")?
+            let v = cx.positive(
+                val.clone(),
+                NONE,
+                "sound_speed_factor",
+                "set sound_speed_factor 10",
+            )?;
+            if !(1.0..=1000.0).contains(&v) {
+                return cx.err(
+                    vsp,
+                    format!("sound_speed_factor {v} is outside 1 to 1000 (10 keeps density within about 1%)"),
+                    "set sound_speed_factor 10",
+                );
+            }
+            n.sound_speed_factor = v;
         }
         "delta" => {
             let v = cx.expect(val, NONE, "delta", "set delta 0.1")?;
@@ -179,4 +197,26 @@ pub(super) fn set(
         }
     }
     Ok(())
+}
+
+/// A positive number at most `hi` (`lo` is exclusive): the time-step coefficients, above
+/// which the explicit scheme is not stable (the acoustic CFL number above 1, the explicit
+/// viscous number above 0.5).
+fn bounded(
+    cx: &Ctx,
+    val: Pair<Rule>,
+    what: &str,
+    (lo, hi): (f64, f64),
+    example: &str,
+) -> Result<f64> {
+    let sp = span(&val);
+    let v = cx.expect(val, NONE, what, example)?;
+    if !(v > lo && v <= hi) {
+        return cx.err(
+            sp,
+            format!("{what} must be above {lo} and at most {hi}, got {v}"),
+            format!("for example `{example}`"),
+        );
+    }
+    Ok(v)
 }
