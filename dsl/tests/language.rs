@@ -294,7 +294,7 @@ fn errors_name_line_and_column() {
     );
     // size refused before allocation, with the estimate: particles at the spacing line...
     let e = fails(
-        "dimension 3\nspacing 1 cm\nduration 1 s\ndomain (0,0,0) (10,10,2)\nwater level 1.5 m\n",
+        "dimension 3\nspacing 1 cm\nduration 1 s\ndomain (0,0,0) (10,10,2) walls bottom\nwater level 1.5 m\n",
     );
     assert_eq!((e.line, e.column), (2, 1), "{e}");
     assert!(
@@ -304,14 +304,15 @@ fn errors_name_line_and_column() {
     );
     // ...and the neighbour grid of a vast domain around a tiny region at the domain line
     let e = fails(
-        "dimension 2\nspacing 1 mm\nduration 1 s\ndomain (0,0) (1e5, 1e5)\nmaterial w { newtonian density 1000 kg/m3 }\nregion w box (0,0) (0.1, 0.1)\n",
+        "dimension 2\nspacing 1 mm\nduration 1 s\ndomain (0,0) (1e5, 1e5) walls bottom\nmaterial w { newtonian density 1000 kg/m3 }\nregion w box (0,0) (0.1, 0.1)\n",
     );
     assert_eq!((e.line, e.column), (4, 1), "{e}");
     assert!(e.message.contains("grid cells"), "{}", e.message);
     // A spacing mistyped as 002 m leaves no layer of water: at the water statement (the
     // builder used to fail with "no fluid particle could be placed" and no location).
-    let e =
-        fails("dimension 2\nspacing 002 m\nduration 1 s\ndomain (0,0) (2, 1)\nwater level 0.5 m\n");
+    let e = fails(
+        "dimension 2\nspacing 002 m\nduration 1 s\ndomain (0,0) (2, 1) walls bottom\nwater level 0.5 m\n",
+    );
     assert_eq!((e.line, e.column), (5, 1), "{e}");
     assert!(e.message.contains("no particle layer"), "{e}");
     // Time-step coefficients above the explicit scheme's stability are refused.
@@ -321,13 +322,19 @@ fn errors_name_line_and_column() {
         ("sound_speed_factor 0.5", 24),
     ] {
         let e = fails(&format!(
-            "dimension 2\nspacing 5 cm\nduration 1 s\ndomain (0,0) (2, 1)\nwater level 0.5 m\nset {setting}\n"
+            "dimension 2\nspacing 5 cm\nduration 1 s\ndomain (0,0) (2, 1) walls bottom\nwater level 0.5 m\nset {setting}\n"
         ));
         assert_eq!((e.line, e.column), (6, column), "{setting}: {e}");
     }
+    // A scene with nothing under the water: at the domain line.
+    let e = fails(
+        "dimension 3\nspacing 5 cm\nduration 1 s\ndomain (0,0,0) (1, 1, 1)\nwater level 0.5 m\n",
+    );
+    assert_eq!((e.line, e.column), (4, 1), "{e}");
+    assert!(e.message.contains("no floor"), "{e}");
     // No gravity and no speed scale: at the gravity line (it used to point at the domain).
     let e = fails(
-        "dimension 2\nspacing 5 cm\nduration 1 s\ndomain (0,0) (2, 1)\nwater level 0.5 m\ngravity 0 m/s2\n",
+        "dimension 2\nspacing 5 cm\nduration 1 s\ndomain (0,0) (2, 1) walls bottom\nwater level 0.5 m\ngravity 0 m/s2\n",
     );
     assert_eq!((e.line, e.column), (6, 1), "{e}");
     assert!(
@@ -648,7 +655,7 @@ fn a_bad_spacing_override_is_refused_at_the_spacing_line() {
 /// that renders.
 #[test]
 fn deep_and_long_inputs_give_located_errors() {
-    let base = "dimension 2\nspacing 5 cm\nduration 1 s\ndomain (0,0) (2, 1)\nwater level 0.5 m\n";
+    let base = "dimension 2\nspacing 5 cm\nduration 1 s\ndomain (0,0) (2, 1) walls bottom\nwater level 0.5 m\n";
     for (expr, needle) in [
         (format!("{}1", "-".repeat(15_000)), "signs"),
         (
@@ -686,7 +693,7 @@ fn deep_and_long_inputs_give_located_errors() {
 /// grew memory without bound) is refused at the statement before anything is read.
 #[test]
 fn byte_order_marks_and_devices() {
-    let base = "dimension 2\nspacing 5 cm\nduration 1 s\ndomain (0,0) (2, 1)\nwater level 0.5 m\n";
+    let base = "dimension 2\nspacing 5 cm\nduration 1 s\ndomain (0,0) (2, 1) walls bottom\nwater level 0.5 m\n";
     let s = ok(&format!("\u{feff}{base}"));
     assert_eq!(s.scene.dimension, 2);
     let dir = std::env::temp_dir().join(format!("sw-dsl-bom-{}", std::process::id()));
@@ -703,6 +710,16 @@ fn byte_order_marks_and_devices() {
         "{:?}",
         s.scene.walls.last()
     );
+    // A grid that covers only part of the domain is refused at its statement.
+    std::fs::write(
+        dir.join("small.asc"),
+        "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 0.5\n0.1 0.1\n0.1 0.1\n",
+    )
+    .expect("write");
+    let src3 = "dimension 3\nspacing 5 cm\nduration 1 s\ndomain (0,0,0) (2, 2, 1)\nbathymetry from \"small.asc\"\nwater level 0.5 m\n";
+    let e = compile(src3, &opts).expect_err("a grid short of the domain");
+    assert_eq!((e.line, e.column), (5, 1), "{e}");
+    assert!(e.message.contains("the grid covers"), "{e}");
     if std::path::Path::new("/dev/zero").exists() {
         let e = fails(&format!("{base}bathymetry from \"/dev/zero\"\n"));
         assert_eq!((e.line, e.column), (6, 17), "{e}");

@@ -258,7 +258,7 @@ pub fn compile(src: &str, file: Pair<Rule>, opts: &CompileOptions) -> Result<Sce
     let cx = &cx;
     let frame = frame(cx, &st, &mut defaults)?;
     let (fluids, regions, region_spans) = materials::resolve(cx, &st, &frame, &mut defaults)?;
-    let (domain_walls, walls) = walls(&st, &frame);
+    let (domain_walls, walls) = walls(cx, &st, &frame)?;
     regions::check(cx, &st, &frame)?;
     let (bodies, body_spans) = regions::bodies(cx, &st, &frame)?;
     let mut output = st.output.clone();
@@ -764,8 +764,10 @@ fn frame(cx: &Ctx, st: &Statements, defaults: &mut Vec<String>) -> Result<Frame>
 }
 
 /// The walls: the closed sides of the domain (the core gives them their thickness), then
-/// the bathymetry.
-fn walls(st: &Statements, frame: &Frame) -> (Vec<DomainWall>, Vec<Wall>) {
+/// the bathymetry. Refused: a floorless scene (no bottom wall and no bathymetry: the water
+/// would fall out of the domain), and a bathymetry grid that does not cover the domain
+/// (outside its nodes the bed would be the edge value extended, which no survey said).
+fn walls(cx: &Ctx, st: &Statements, frame: &Frame) -> Result<(Vec<DomainWall>, Vec<Wall>)> {
     let (sides, dim, beds) = (&frame.sides, frame.dim, &st.beds);
     let domain_walls: Vec<DomainWall> = sides
         .iter()
@@ -781,10 +783,37 @@ fn walls(st: &Statements, frame: &Frame) -> (Vec<DomainWall>, Vec<Wall>) {
             DomainWall { axis, upper }
         })
         .collect();
+    let floor = domain_walls.iter().any(|w| w.axis == dim - 1 && !w.upper);
+    if !floor && beds.is_empty() {
+        return cx.err(
+            frame.domain_span.clone(),
+            "the scene has no floor: nothing holds the water up",
+            "add `bottom` to the domain's walls, or a `bathymetry` statement",
+        );
+    }
+    let d = &frame.domain;
+    for (wall, sp) in beds {
+        if let Wall::HeightField(h) = wall {
+            let end = |k: usize| h.origin[k] + (h.nodes[k] - 1) as f64 * h.cell[k];
+            // Half a cell of slack: grids are often cut at the domain's edge.
+            let short = (0..2).any(|k| {
+                h.origin[k] > d.min[k] + 0.5 * h.cell[k] || end(k) < d.max[k] - 0.5 * h.cell[k]
+            });
+            if short {
+                return cx.err(
+                    sp.clone(),
+                    format!(
+                        "the grid covers x {} to {} m, y {} to {} m, but the domain spans x {} to {} m, y {} to {} m",
+                        h.origin[0], end(0), h.origin[1], end(1), d.min[0], d.max[0], d.min[1], d.max[1]
+                    ),
+                    "extend the grid over the domain, or shrink the domain to the grid",
+                );
+            }
+        }
+    }
     let mut walls = Vec::new();
     walls.extend(beds.iter().map(|(w, _)| w.clone()));
-
-    (domain_walls, walls)
+    Ok((domain_walls, walls))
 }
 
 /// A `domain` statement in `d` dimensions: its box, the sides with walls, its span.
