@@ -1,4 +1,4 @@
-//! Arrest of a Bingham layer on an incline under water (issue 4): a layer thinner than the
+//! Arrest of a Bingham layer on an incline under water: a layer thinner than the
 //! critical thickness H_c = tau_y / ((rho_s - rho_w) g sin theta) stays put, one twice as
 //! thick flows. Infinite slope in a tilted periodic frame (`cases::BinghamIncline`).
 //!

@@ -1,4 +1,4 @@
-//! Bingham plane Poiseuille flow (ANALYTICAL.md section 3): the steady plug velocity and the
+//! Bingham plane Poiseuille flow (the closed-form steady solution): the steady plug velocity and the
 //! plug half-width against the exact solutions, for two Papanastasiou m, and the implicit
 //! viscous step against the explicit one.
 //!

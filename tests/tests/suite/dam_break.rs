@@ -1,5 +1,5 @@
 //! 2D dam break against Martin & Moyce (1952), column twice as high as wide (n^2 = 2), the
-//! benchmark front of DESIGN section 8, and a 3D dam break that must stay stable until the
+//! benchmark front other SPH codes report, and a 3D dam break that must stay stable until the
 //! front reaches the far wall.
 //!
 //! Measured (40 particles across the column height, f32 and f64 alike): the simulated front
@@ -8,8 +8,8 @@
 //! the same range is within 7% of the experiment's. The lead forms during the
 //! release (T < 1.2): Martin & Moyce's column was released by removing a retaining plate,
 //! which an instantaneous numerical release does not model, and other SPH codes show the same
-//! lead (DESIGN section 8 puts their front at 1.41 m at t = 0.2 s, T = 0.886, where the
-//! experiment interpolates to about 1.27). The 8% RMS target is kept as an ignored
+//! lead (their front is at 1.41 m at t = 0.2 s, T = 0.886, where the
+//! experiment interpolates to about 1.27). The 8% RMS target is kept as an ignored
 //! test that states the gap; the default suite checks the front speed against the experiment
 //! and the front position against the other codes' figure.
 
@@ -123,7 +123,7 @@ fn dam_break_front_speed_matches_martin_moyce_f32() {
     front_speed::<f32>();
 }
 
-/// DESIGN section 8: other SPH codes put the benchmark front at about 1.41 m at t = 0.2 s.
+/// Other SPH codes put the benchmark front at about 1.41 m at t = 0.2 s.
 fn benchmark_front<T: Real>() {
     let scene = benchmark_dam_break(0.02);
     let mut sim = build::<T, 2>(&scene).expect("builds");

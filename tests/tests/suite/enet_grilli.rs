@@ -250,8 +250,8 @@ fn within(o: &Outcome, bounds: &Bounds) {
     }
 }
 
-/// The d120 law run at 0.03 m, f64 and f32, over 0-2 s. From the fine run (0.02 m, issue 5
-/// note), measured with the same code:
+/// The d120 law run at 0.03 m, f64 and f32, over 0-2 s. From the fine run (0.02 m, the
+/// `--ignored` test below), measured with the same code:
 ///
 /// | gauge | Pearson 0.02 m | 0.03 m f64 / f32 | NRMSE 0.02 m | 0.03 m f64 / f32 |
 /// |---|---|---|---|---|
@@ -286,7 +286,7 @@ const D120_FINE: Bounds = [
 ];
 
 #[test]
-#[ignore = "2 s at 0.03 m: about 23 min on two cores; run with --ignored (issue 5 note)"]
+#[ignore = "2 s at 0.03 m: about 23 min on two cores; run with --ignored"]
 fn d120_law_coarse_f64() {
     if let Some(o) = run_case::<f64>(120, false, None, 2.0) {
         within(&o, &D120_COARSE);
@@ -294,7 +294,7 @@ fn d120_law_coarse_f64() {
 }
 
 #[test]
-#[ignore = "2 s at 0.03 m in f32: about 20 min on two cores; run with --ignored (issue 5 note)"]
+#[ignore = "2 s at 0.03 m in f32: about 20 min on two cores; run with --ignored"]
 fn d120_law_coarse_f32() {
     if let Some(o) = run_case::<f32>(120, false, None, 2.0) {
         within(&o, &D120_COARSE);
@@ -333,7 +333,7 @@ fn d120_law_fine_f64() {
 }
 
 #[test]
-#[ignore = "2 s at 0.02 m in f32 (263,642 particles): about 2 h 20 min on two cores (issue 5 note)"]
+#[ignore = "2 s at 0.02 m in f32 (263,642 particles): about 2 h 20 min on two cores"]
 fn d120_law_fine_f32() {
     if let Some(o) = run_case::<f32>(120, false, Some(0.02), 2.0) {
         within(&o, &D120_FINE);

@@ -1,5 +1,5 @@
 //! Start-up plane Poiseuille flow (Morris, Fox & Zhu 1997), periodic in x, no-slip walls,
-//! against the series solution of ANALYTICAL.md section 2.
+//! against the start-up series solution (Morris, Fox & Zhu 1997, eq. 22).
 
 use slidewave_cases::Poiseuille;
 use slidewave_core::scene::Shifting;

@@ -1,7 +1,7 @@
 //! Rigid bodies in still water: the fluid's force on a body at rest is Archimedes' buoyancy,
 //! and a body released from rest falls with the buoyancy-reduced, added-mass acceleration
 //! a0 = g (gamma - 1) / (gamma + Cm), gamma = rho_body / rho_water, with Cm = 1 for a circular
-//! cylinder (2D disc) and Cm = 1/2 for a sphere (ideal-flow added mass; ANALYTICAL.md section 4
+//! cylinder (2D disc) and Cm = 1/2 for a sphere (ideal-flow added mass: the slide equation of Watts 1998
 //! with the slope at 90 degrees and no drag at the start).
 
 use slidewave_cases::hydrostatic_tank;

@@ -34,7 +34,7 @@ fn every_bundled_scenario_checks_and_builds() {
         assert!(particles > 0);
         n += 1;
     }
-    assert!(n >= 4, "the four scenarios of issue 3 are bundled");
+    assert!(n >= 4, "the four validation scenarios are bundled");
 }
 
 #[test]
@@ -124,7 +124,7 @@ fn gauges_and_profiles_reach_their_csv_files_with_units() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// The Rzadkiewicz sand slide, coarse and short (the full run is in the issue 4 note): it
+/// The Rzadkiewicz sand slide, coarse and short (the full run is the ignored test of the same case): it
 /// builds with implicit viscosity, runs, writes the soil-surface and free-surface profiles,
 /// and the state its last snapshot was written from holds both phases.
 #[test]

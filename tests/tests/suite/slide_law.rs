@@ -1,4 +1,4 @@
-//! The translational slide law of ANALYTICAL.md section 4, s(t) = s0 ln cosh(t / t0), with
+//! The translational slide law of Watts (1998) and Grilli & Watts (2005), s(t) = s0 ln cosh(t / t0), with
 //! Enet & Grilli's (2007) published u_t = 1.70 m/s and a0 = 1.12 m/s2, against the measured
 //! slide displacement of their experiments (`enet_grilli_2007_*.dat` in the reference-data folder, columns 6
 //! and 7, two records each, valid to t = 2.0 s).
