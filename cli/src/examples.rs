@@ -52,7 +52,10 @@ pub fn run(
         scene.duration = t;
     }
     scene.output.vtk_every = Some(scene.duration / 50.0);
-    let opts = RunOptions::for_scene(&scene, Some(out.to_path_buf()), threads);
+    let opts = RunOptions {
+        stop: crate::stop::on_signals(),
+        ..RunOptions::for_scene(&scene, Some(out.to_path_buf()), threads)
+    };
     let mut on_build = |s: &str| {
         if !quiet {
             eprintln!("{s}");

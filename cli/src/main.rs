@@ -7,6 +7,7 @@ mod output_dir;
 mod progress;
 mod scenario_cmd;
 mod solve;
+mod stop;
 mod study;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -29,7 +30,7 @@ pub enum Precision {
     name = "slidewave",
     version,
     about = "Weakly-compressible SPH for submarine landslides and the waves they raise",
-    after_help = "Examples:\n  slidewave check scenarios/dam-break-2d.sw\n  slidewave run scenarios/dam-break-2d.sw --out out/dam-break\n  slidewave run scenarios/site-transect-2d.sw --precision f32 --spacing 0.02\n  slidewave example hydrostatic-2d --until 1.0\n  slidewave bench --spacings 0.02,0.01 --threads 1,2\n  slidewave study viscosity scenarios/rzadkiewicz-1997-sand.sw --spacing 0.04 --max-viscosity 1e5\n\nExit codes: 0 ok, 1 the run failed, 2 bad input."
+    after_help = "Examples:\n  slidewave check scenarios/dam-break-2d.sw\n  slidewave run scenarios/dam-break-2d.sw --out out/dam-break\n  slidewave run scenarios/site-transect-2d.sw --precision f32 --spacing 0.02\n  slidewave example hydrostatic-2d --until 1.0\n  slidewave bench --spacings 0.02,0.01 --threads 1,2\n  slidewave study viscosity scenarios/rzadkiewicz-1997-sand.sw --spacing 0.04 --max-viscosity 1e5\n\nExit codes: 0 ok, 1 the run failed, 2 bad input, 130/143 stopped by SIGINT/SIGTERM (last snapshot and run.json written)."
 )]
 struct Cli {
     #[command(subcommand)]

@@ -114,7 +114,10 @@ pub fn run(
         return ExitCode::from(1);
     }
     let precision = precision_of(precision, &scenario);
-    let opts = RunOptions::for_scene(&scene, Some(out.to_path_buf()), threads);
+    let opts = RunOptions {
+        stop: crate::stop::on_signals(),
+        ..RunOptions::for_scene(&scene, Some(out.to_path_buf()), threads)
+    };
     let mut on_build = |s: &str| {
         if !quiet {
             eprintln!("{s}");

@@ -171,6 +171,14 @@ pub fn report_outcome(
             );
             ExitCode::from(1)
         }
+        Err(SolveError::Run(RunError::Interrupted { signal, time, .. })) => {
+            eprintln!(
+                "stopped: signal {signal} at t = {time:.4} s; the last snapshot and run.json (status \"interrupted\") are in {}",
+                out.display()
+            );
+            // The shell's convention: 128 + the signal's number (130 SIGINT, 143 SIGTERM).
+            ExitCode::from(u8::try_from(128 + signal).unwrap_or(1))
+        }
         Err(SolveError::Run(e)) => {
             eprintln!("error: {e}");
             ExitCode::from(1)

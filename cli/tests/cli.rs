@@ -354,3 +354,50 @@ fn an_output_folder_with_files_is_refused_unless_overwrite() {
     assert!(d.join("notes.txt").exists());
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// SIGTERM and SIGINT end a run at the next step boundary: exit 143 and 130, the last
+/// snapshot in the .pvd, run.json with status "interrupted".
+#[test]
+fn signals_end_a_run_cleanly_with_its_report() {
+    for (signal, name, code) in [(15, "TERM", 143), (2, "INT", 130)] {
+        let d = tmp(&format!("signal-{signal}"));
+        let child = bin()
+            .args(["run".as_ref(), scenario("dam-break-2d.sw").as_os_str()])
+            .args(["--out".as_ref(), d.as_os_str()])
+            .args(["--spacing", "0.01", "--quiet"])
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("starts");
+        // Wait for the first snapshot: the run is then stepping (1,000 s of it remain).
+        let first = d.join("dam-break-2d_00000.vtu");
+        let started = std::time::Instant::now();
+        while !first.exists() && started.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(500));
+        // The shell's own `kill` (a fresh machine may have no kill binary).
+        let sent = Command::new("sh")
+            .args(["-c", &format!("kill -{name} {}", child.id())])
+            .status()
+            .expect("sh runs");
+        assert!(sent.success());
+        let out = child.wait_with_output().expect("ends");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "{err}");
+        let json = std::fs::read_to_string(d.join("run.json")).expect("run.json");
+        assert!(
+            json.contains(&format!("\"status\": \"interrupted by signal {signal}")),
+            "{json}"
+        );
+        let pvd = std::fs::read_to_string(d.join("dam-break-2d.pvd")).expect("pvd");
+        let last = pvd
+            .lines()
+            .rev()
+            .filter_map(|l| l.split("file=\"").nth(1))
+            .find_map(|f| f.split('"').next())
+            .expect("a snapshot");
+        assert!(d.join(last).exists(), "{last}");
+        let _ = std::fs::remove_dir_all(&d);
+    }
+}

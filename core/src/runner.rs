@@ -13,6 +13,8 @@ use crate::real::Real;
 use crate::scene::{Gauge, Profile, Scene};
 use crate::sim::Simulation;
 use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 use thiserror::Error;
 
@@ -33,6 +35,10 @@ pub struct RunOptions {
     pub gauge_every: Option<f64>,
     /// Profiles written to profiles.csv.
     pub profiles: Vec<Profile>,
+    /// A stop request: once it holds a non-zero number (the command line stores the signal
+    /// that asked, SIGINT or SIGTERM), the run ends at the next step boundary with its last
+    /// snapshot and `run.json` written ([`RunError::Interrupted`]).
+    pub stop: Option<Arc<AtomicUsize>>,
 }
 
 impl RunOptions {
@@ -46,6 +52,7 @@ impl RunOptions {
             gauges: scene.output.gauges.clone(),
             gauge_every: scene.output.gauge_every,
             profiles: scene.output.profiles.clone(),
+            stop: None,
         }
     }
 
@@ -59,6 +66,7 @@ impl RunOptions {
             gauges: Vec::new(),
             gauge_every: None,
             profiles: Vec::new(),
+            stop: None,
         }
     }
 }
@@ -103,6 +111,17 @@ pub enum RunError {
         threads: usize,
         /// The pool's error.
         message: String,
+    },
+    /// A stop was requested (`RunOptions::stop`); the run ended at a step boundary with its
+    /// last snapshot and the report written.
+    #[error("interrupted by signal {signal} at t = {time} s")]
+    Interrupted {
+        /// The number the stop request held (the signal).
+        signal: usize,
+        /// Simulated time reached (s).
+        time: f64,
+        /// The report up to the stop.
+        report: Box<RunReport>,
     },
     /// A health check failed; the report (also on disk) says how far the run got.
     #[error("{error}")]
@@ -279,6 +298,29 @@ fn run_in_pool<T: Real, const D: usize>(
         }
         if let Some((p, path)) = profiles.as_mut() {
             p.due(sim).map_err(output_error(path, sim.time))?;
+        }
+        let signal = opts.stop.as_ref().map_or(0, |f| f.load(Ordering::Relaxed));
+        if signal != 0 {
+            // The step is whole: its outputs are written; add the last state's snapshot.
+            if let Some(s) = snaps.as_mut()
+                && s.last_time().is_none_or(|t| t < sim.time)
+            {
+                s.write(sim).map_err(output_error(s.dir(), sim.time))?;
+            }
+            let wall = start.elapsed().as_secs_f64();
+            let count = snaps.as_ref().map_or(0, |s| s.count);
+            let status = format!("interrupted by signal {signal} at t = {} s", sim.time);
+            let rep = report(sim, threads, wall, count, status);
+            if let Some(dir) = &opts.out_dir {
+                let path = dir.join("run.json");
+                write_string_atomic(&path, &to_json(&rep))
+                    .map_err(output_error(&path, sim.time))?;
+            }
+            return Err(RunError::Interrupted {
+                signal,
+                time: sim.time,
+                report: Box::new(rep),
+            });
         }
         let elapsed = start.elapsed().as_secs_f64();
         progress(&Progress {
