@@ -301,21 +301,9 @@ fn run_in_pool<T: Real, const D: usize>(
         }
         let signal = opts.stop.as_ref().map_or(0, |f| f.load(Ordering::Relaxed));
         if signal != 0 {
-            // The step is whole: its outputs are written; add the last state's snapshot.
-            if let Some(s) = snaps.as_mut()
-                && s.last_time().is_none_or(|t| t < sim.time)
-            {
-                s.write(sim).map_err(output_error(s.dir(), sim.time))?;
-            }
-            let wall = start.elapsed().as_secs_f64();
-            let count = snaps.as_ref().map_or(0, |s| s.count);
+            // The step is whole: its outputs are written.
             let status = format!("interrupted by signal {signal} at t = {} s", sim.time);
-            let rep = report(sim, threads, wall, count, status);
-            if let Some(dir) = &opts.out_dir {
-                let path = dir.join("run.json");
-                write_string_atomic(&path, &to_json(&rep))
-                    .map_err(output_error(&path, sim.time))?;
-            }
+            let rep = close(sim, snaps.as_mut(), opts, (threads, start), status)?;
             return Err(RunError::Interrupted {
                 signal,
                 time: sim.time,
@@ -337,14 +325,32 @@ fn run_in_pool<T: Real, const D: usize>(
             excluded_fraction: sim.exclusions.fraction(),
         });
     }
-    if let Some(s) = snaps.as_mut()
-        && s.last_time().is_none_or(|t| t < sim.time)
-    {
-        s.write(sim).map_err(output_error(s.dir(), sim.time))?;
+    close(
+        sim,
+        snaps.as_mut(),
+        opts,
+        (threads, start),
+        "completed".into(),
+    )
+}
+
+/// Ends a run that stopped at a step boundary (completed or interrupted): the last state's
+/// snapshot when it has none yet, and the report with `status`, also as run.json.
+fn close<T: Real, const D: usize>(
+    sim: &Simulation<T, D>,
+    snaps: Option<&mut Snapshots>,
+    opts: &RunOptions,
+    (threads, start): (usize, Instant),
+    status: String,
+) -> Result<RunReport, RunError> {
+    let mut count = 0;
+    if let Some(s) = snaps {
+        if s.last_time().is_none_or(|t| t < sim.time) {
+            s.write(sim).map_err(output_error(s.dir(), sim.time))?;
+        }
+        count = s.count;
     }
-    let wall = start.elapsed().as_secs_f64();
-    let count = snaps.as_ref().map_or(0, |s| s.count);
-    let rep = report(sim, threads, wall, count, "completed".into());
+    let rep = report(sim, threads, start.elapsed().as_secs_f64(), count, status);
     if let Some(dir) = &opts.out_dir {
         let path = dir.join("run.json");
         write_string_atomic(&path, &to_json(&rep)).map_err(output_error(&path, sim.time))?;

@@ -21,10 +21,14 @@ pub struct Inertia<'a> {
 }
 
 impl Inertia<'_> {
+    /// The world-frame inertia I = R I_body R^T for the orientation `rotation`.
+    fn world(&self, rotation: &Matrix3<f64>) -> Matrix3<f64> {
+        rotation * self.tensor * rotation.transpose()
+    }
+
     /// Angular acceleration for the moment `rhs` (N m; for an impulse, N m s and the result
-    /// is a change of angular velocity), with the world-frame inertia I = R I_body R^T.
-    fn angular(&self, rotation: &Matrix3<f64>, rhs: Vector3<f64>) -> Vector3<f64> {
-        let i_world = rotation * self.tensor * rotation.transpose();
+    /// is a change of angular velocity) with the world-frame inertia `i_world`.
+    fn angular(&self, i_world: &Matrix3<f64>, rhs: Vector3<f64>) -> Vector3<f64> {
         if self.planar {
             let izz = i_world[(2, 2)];
             Vector3::new(0.0, 0.0, if izz > 0.0 { rhs.z / izz } else { 0.0 })
@@ -274,9 +278,9 @@ struct Free;
 impl Motion for Free {
     fn accelerate(&mut self, s: &mut BodyState, m: Inertia<'_>, load: &Load, _time: f64) {
         s.acceleration = load.force / m.mass + load.gravity;
-        let i_world = s.rotation * m.tensor * s.rotation.transpose();
+        let i_world = m.world(&s.rotation);
         let rhs = load.torque - s.omega.cross(&(i_world * s.omega));
-        s.alpha = m.angular(&s.rotation, rhs);
+        s.alpha = m.angular(&i_world, rhs);
     }
 
     fn take_impulse(
@@ -287,7 +291,7 @@ impl Motion for Free {
         dt: f64,
     ) {
         s.velocity += force * (dt / m.mass);
-        s.omega += m.angular(&s.rotation, torque * dt);
+        s.omega += m.angular(&m.world(&s.rotation), torque * dt);
     }
 
     fn kick(&mut self, s: &mut BodyState, half: f64, _time: f64) {
