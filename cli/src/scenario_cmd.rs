@@ -150,7 +150,8 @@ fn summary<T: Real, const D: usize>(scene: &Scene) -> Result<String, String> {
     let size = std::mem::size_of::<T>();
     let bytes = sim.fluid.len() * ((4 * D + 6) * size + 6)
         + sim.walls.len() * ((3 * D + 4) * size)
-        + 16 * sim.fluid.len();
+        + 16 * sim.fluid.len()
+        + sim.pair_list_bytes();
     let (dt, limit) = sim.next_dt;
     let mut s = format!(
         "scenario {}: {}D, {} solver, spacing {} m, h = {:.4} m ({} x spacing), duration {} s\n",

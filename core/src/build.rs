@@ -6,6 +6,7 @@ use crate::eos::{Tait, hydrostatic_density};
 use crate::exclusion::Exclusions;
 use crate::geometry::{place_fluid, place_walls, wall_distance};
 use crate::grid::CellGrid;
+use crate::pairs::PairList;
 use crate::particles::{FluidParticles, WallParticles};
 use crate::physics::implicit_viscosity::{self, SolveStats};
 use crate::physics::shifting::{MAX_SHIFT, Shift};
@@ -298,6 +299,8 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
         plan,
         fluid_grid,
         wall_grid,
+        inner_pairs: PairList::default(),
+        contact_pairs: PairList::default(),
         time: 0.0,
         steps: 0,
         next_dt: (0.0, DtLimit::Cfl),

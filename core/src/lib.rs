@@ -16,6 +16,7 @@ pub mod health;
 pub mod io;
 pub mod kernel;
 pub mod motion;
+pub mod pairs;
 pub mod particles;
 pub mod physics;
 pub mod plan;

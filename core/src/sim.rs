@@ -19,6 +19,7 @@ use crate::exclusion::{Excluded, Exclusions, Reason};
 use crate::grid::CellGrid;
 use crate::health::{self, Fault, HealthError, HealthInput};
 use crate::kernel::Kernel;
+use crate::pairs::PairList;
 use crate::particles::{FluidParticles, WallParticles};
 use crate::physics::body_force::{self, BodyForceConsts};
 use crate::physics::continuity::{self, ContinuityConsts};
@@ -105,6 +106,10 @@ pub struct Simulation<T: Real, const D: usize> {
     pub plan: ModelPlan,
     pub(crate) fluid_grid: CellGrid<T, D>,
     pub(crate) wall_grid: CellGrid<T, D>,
+    /// Every fluid particle's fluid neighbours at the current positions (`pairs`).
+    pub(crate) inner_pairs: PairList<T, D>,
+    /// Every fluid particle's wall neighbours at the current positions.
+    pub(crate) contact_pairs: PairList<T, D>,
     /// Simulated time (s).
     pub time: f64,
     /// Steps taken.
@@ -147,6 +152,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         Inner {
             fluid: self.fluid_view(),
             grid: &self.fluid_grid,
+            pairs: &self.inner_pairs,
         }
     }
 
@@ -155,7 +161,14 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         Contact {
             walls: wall_view(&self.walls),
             grid: &self.wall_grid,
+            pairs: &self.contact_pairs,
         }
+    }
+
+    /// Bytes held by the pair lists (they grow and shrink with the number of pairs; about
+    /// 40 bytes a pair in 2D f64, 20 in 2D f32, 48 and 24 in 3D).
+    pub fn pair_list_bytes(&self) -> usize {
+        self.inner_pairs.bytes() + self.contact_pairs.bytes()
     }
 
     /// Pressures (Tait) and volumes from densities.
@@ -190,21 +203,20 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     /// Wall states (dummy walls), effective viscosities (Bingham) and accelerations for the
     /// current positions, densities and velocities: the second half of every step.
     fn forces(&mut self) {
-        self.with_kernel(|s, k| {
-            if s.plan.dummy_walls() {
-                k.walls(s);
-            }
-            if s.plan.bingham {
-                k.strain_rate(s);
-            }
-            k.momentum(s);
-        });
+        if self.plan.dummy_walls() {
+            self.with_kernel(|s, k| k.walls(s));
+        }
+        if self.plan.bingham {
+            self.strain_rate();
+        }
+        self.momentum();
     }
 
     /// Computes accelerations (and wall states) for the current state; called once by the
     /// builder so the first kick has a^0, and usable after external changes to the state.
     pub fn prime(&mut self) {
         self.fluid_grid.rebuild(&self.fluid.pos);
+        self.with_kernel(|s, k| k.find_pairs(s));
         self.update_pressure();
         self.forces();
         if !self.bodies.is_empty() {
@@ -331,9 +343,10 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             }
             self.place_body_particles();
         }
+        self.with_kernel(|s, k| k.find_pairs(s));
 
         // Density, pressure, walls, accelerations.
-        self.with_kernel(|s, k| k.continuity(s));
+        self.continuity();
         {
             let FluidParticles { rho, drho, .. } = &mut self.fluid;
             rho.par_iter_mut()
@@ -359,7 +372,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 .for_each(|(v, a)| *v += a * half);
         }
         if self.plan.implicit_viscosity {
-            self.with_kernel(|s, k| k.implicit_viscosity(s, dt_f));
+            self.implicit_viscosity(dt_f);
             if !self.bodies.is_empty() {
                 self.with_kernel(|s, k| k.implicit_body_reaction(s, dt_f));
             }
@@ -456,6 +469,92 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         Ok(())
     }
 
+    /// The continuity pass (and with shifting the shifts) at the current pair lists.
+    fn continuity(&mut self) {
+        let consts = ContinuityConsts {
+            diffusion: self.params.diffusion,
+            hydro: &self.params.hydro,
+            rho0: &self.params.rho0,
+            gravity: self.params.hydro_gravity,
+            shift_coef_h: self.params.shift_coef_h,
+            c0: self.params.eos.c0,
+        };
+        // The output arrays are taken out of the store so the view can borrow the rest.
+        let mut drho = std::mem::take(&mut self.fluid.drho);
+        let mut shift = std::mem::take(&mut self.fluid.shift);
+        let (out, sh) = (&mut drho, &mut shift);
+        let (inner, contact) = (self.inner(), self.contact());
+        let p = &self.plan;
+        let diffusion = p.continuity_diffusion();
+        const_dispatch!(continuity::run::<T, D>[
+            diffusion => [continuity::NO_DIFFUSION, continuity::DELTA_SPH, continuity::RIEMANN],
+            p.dummy_walls() => [false, true],
+            p.shifting => [false, true]
+        ](&consts, inner, contact, out, sh));
+        if self.plan.shifting {
+            self.fluid
+                .surface
+                .par_iter_mut()
+                .zip(shift.par_iter())
+                .with_min_len(4096)
+                .for_each(|(f, sh)| *f = sh.surface);
+        }
+        self.fluid.drho = drho;
+        self.fluid.shift = shift;
+    }
+
+    /// The strain-rate pass and the Bingham viscosities.
+    fn strain_rate(&mut self) {
+        let mut shear = std::mem::take(&mut self.fluid.shear);
+        let mut visc = std::mem::take(&mut self.fluid.visc);
+        strain_rate::run(
+            &self.params.bingham,
+            self.inner(),
+            self.contact(),
+            &mut shear,
+            &mut visc,
+        );
+        self.fluid.shear = shear;
+        self.fluid.visc = visc;
+    }
+
+    /// The momentum pass: every fluid particle's acceleration.
+    fn momentum(&mut self) {
+        let consts = MomentumConsts {
+            gravity: self.params.gravity,
+            pressure_gradient: self.params.pressure_gradient,
+            eps2: T::of(self.params.resolution.eps2()),
+            alpha_c0_h: self.params.alpha_c0_h,
+            repulsion: self.params.repulsion,
+            r0: self.params.repulsion_range,
+            c0: self.params.eos.c0,
+        };
+        let mut acc = std::mem::take(&mut self.fluid.acc);
+        let out = &mut acc;
+        let (inner, contact) = (self.inner(), self.contact());
+        let p = &self.plan;
+        let (laminar, scheme) = (p.momentum_laminar(), p.momentum_scheme());
+        const_dispatch!(momentum::run::<T, D>[
+            laminar => [0, 1, 2],
+            scheme => [momentum::PLAIN, momentum::ARTIFICIAL, momentum::RIEMANN],
+            p.dummy_walls() => [false, true]
+        ](&consts, inner, contact, out));
+        self.fluid.acc = acc;
+    }
+
+    /// The implicit viscous step over `dt`.
+    fn implicit_viscosity(&mut self, dt: f64) {
+        let eps2 = T::of(self.params.resolution.eps2());
+        let mut stats = std::mem::take(&mut self.viscous_stats);
+        let (inner, contact) = (self.inner(), self.contact());
+        let mode = self.plan.laminar_mode();
+        let vel = const_dispatch!(implicit_viscosity::solve::<T, D>[mode => [1, 2]](
+            eps2, dt, inner, contact, &mut stats
+        ));
+        self.fluid.vel = vel;
+        self.viscous_stats = stats;
+    }
+
     /// Front position along x (m): the largest particle x plus half a spacing (the particle's
     /// extent), so that the initial front of a column of width a is exactly a.
     pub fn front(&self) -> f64 {
@@ -500,12 +599,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
 /// Runs the passes with a concrete kernel; the model plan picks the monomorphised pass here,
 /// once per pass, never inside the loops.
 trait KernelDispatch<T: Real, const D: usize> {
-    fn continuity(&self, s: &mut Simulation<T, D>);
+    fn find_pairs(&self, s: &mut Simulation<T, D>);
     fn least_fill(&self, s: &Simulation<T, D>) -> f64;
     fn walls(&self, s: &mut Simulation<T, D>);
-    fn strain_rate(&self, s: &mut Simulation<T, D>);
-    fn momentum(&self, s: &mut Simulation<T, D>);
-    fn implicit_viscosity(&self, s: &mut Simulation<T, D>, dt: f64);
     fn body_forces(&self, s: &mut Simulation<T, D>, time: f64);
     fn implicit_body_reaction(&self, s: &mut Simulation<T, D>, dt: f64);
 }
@@ -526,38 +622,12 @@ where
 }
 
 impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K> {
-    fn continuity(&self, s: &mut Simulation<T, D>) {
-        let k = &self.0;
-        let consts = ContinuityConsts {
-            diffusion: s.params.diffusion,
-            hydro: &s.params.hydro,
-            rho0: &s.params.rho0,
-            gravity: s.params.hydro_gravity,
-            shift_coef_h: s.params.shift_coef_h,
-            c0: s.params.eos.c0,
-        };
-        // The output arrays are taken out of the store so the view can borrow the rest.
-        let mut drho = std::mem::take(&mut s.fluid.drho);
-        let mut shift = std::mem::take(&mut s.fluid.shift);
-        let (out, sh) = (&mut drho, &mut shift);
-        let (inner, contact) = (s.inner(), s.contact());
-        let p = &s.plan;
-        let diffusion = p.continuity_diffusion();
-        const_dispatch!(continuity::run::<T, K, D>[
-            diffusion => [continuity::NO_DIFFUSION, continuity::DELTA_SPH, continuity::RIEMANN],
-            p.dummy_walls() => [false, true],
-            p.shifting => [false, true]
-        ](k, &consts, inner, contact, out, sh));
-        if s.plan.shifting {
-            s.fluid
-                .surface
-                .par_iter_mut()
-                .zip(shift.par_iter())
-                .with_min_len(4096)
-                .for_each(|(f, sh)| *f = sh.surface);
-        }
-        s.fluid.drho = drho;
-        s.fluid.shift = shift;
+    /// The pair lists at the current positions; the grids must be sorted at them.
+    fn find_pairs(&self, s: &mut Simulation<T, D>) {
+        let pos = &s.fluid.pos;
+        s.inner_pairs.build(&self.0, pos, &s.fluid_grid, pos, true);
+        s.contact_pairs
+            .build(&self.0, pos, &s.wall_grid, &s.walls.pos, false);
     }
 
     fn least_fill(&self, s: &Simulation<T, D>) -> f64 {
@@ -577,57 +647,6 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
             static_count,
         );
         s.walls = walls;
-    }
-
-    fn strain_rate(&self, s: &mut Simulation<T, D>) {
-        let mut shear = std::mem::take(&mut s.fluid.shear);
-        let mut visc = std::mem::take(&mut s.fluid.visc);
-        strain_rate::run(
-            &self.0,
-            &s.params.bingham,
-            s.inner(),
-            s.contact(),
-            &mut shear,
-            &mut visc,
-        );
-        s.fluid.shear = shear;
-        s.fluid.visc = visc;
-    }
-
-    fn momentum(&self, s: &mut Simulation<T, D>) {
-        let k = &self.0;
-        let consts = MomentumConsts {
-            gravity: s.params.gravity,
-            pressure_gradient: s.params.pressure_gradient,
-            eps2: T::of(s.params.resolution.eps2()),
-            alpha_c0_h: s.params.alpha_c0_h,
-            repulsion: s.params.repulsion,
-            r0: s.params.repulsion_range,
-            c0: s.params.eos.c0,
-        };
-        let mut acc = std::mem::take(&mut s.fluid.acc);
-        let out = &mut acc;
-        let (inner, contact) = (s.inner(), s.contact());
-        let p = &s.plan;
-        let (laminar, scheme) = (p.momentum_laminar(), p.momentum_scheme());
-        const_dispatch!(momentum::run::<T, K, D>[
-            laminar => [0, 1, 2],
-            scheme => [momentum::PLAIN, momentum::ARTIFICIAL, momentum::RIEMANN],
-            p.dummy_walls() => [false, true]
-        ](k, &consts, inner, contact, out));
-        s.fluid.acc = acc;
-    }
-
-    fn implicit_viscosity(&self, s: &mut Simulation<T, D>, dt: f64) {
-        let eps2 = T::of(s.params.resolution.eps2());
-        let mut stats = std::mem::take(&mut s.viscous_stats);
-        let (inner, contact) = (s.inner(), s.contact());
-        let mode = s.plan.laminar_mode();
-        let vel = const_dispatch!(implicit_viscosity::solve::<T, K, D>[mode => [1, 2]](
-            &self.0, eps2, dt, inner, contact, &mut stats
-        ));
-        s.fluid.vel = vel;
-        s.viscous_stats = stats;
     }
 
     /// Fluid force and torque on every body, summed over its particles in index order (f64),

@@ -3,7 +3,6 @@
 
 use super::shifting::{Shift, ShiftSums};
 use super::{Contact, Inner, MIN_CHUNK, pair};
-use crate::kernel::Kernel;
 use crate::real::{Real, Vector};
 use rayon::prelude::*;
 
@@ -38,15 +37,7 @@ pub const RIEMANN: u8 = 2;
 /// `DIFFUSION`: [`NO_DIFFUSION`], [`DELTA_SPH`] or [`RIEMANN`], within a phase; `DUMMY`: walls
 /// take part as particles moving with the wall's velocity and with the density of their
 /// extrapolated pressure (Adami et al. 2012).
-pub fn run<
-    T: Real,
-    K: Kernel<T>,
-    const D: usize,
-    const DIFFUSION: u8,
-    const DUMMY: bool,
-    const SHIFT: bool,
->(
-    kernel: &K,
+pub fn run<T: Real, const D: usize, const DIFFUSION: u8, const DUMMY: bool, const SHIFT: bool>(
     c: &ContinuityConsts<'_, T, D>,
     inner: Inner<'_, T, D>,
     contact: Contact<'_, T, D>,
@@ -54,12 +45,12 @@ pub fn run<
     shift: &mut [Shift<T, D>],
 ) {
     let (fluid, walls) = (inner.fluid, contact.walls);
+    debug_assert_eq!(inner.pairs.len(), fluid.pos.len());
     out.par_iter_mut()
         .zip(shift.par_iter_mut())
         .enumerate()
         .with_min_len(MIN_CHUNK)
         .for_each(|(a, (out, shift))| {
-            let xa = fluid.pos[a];
             let va = fluid.vel[a];
             let rho_a = fluid.rho[a];
             let mat_a = fluid.material[a];
@@ -67,12 +58,8 @@ pub fn run<
             let rho0 = c.rho0[mat_a as usize];
             let mut d = T::zero();
             let mut sums = ShiftSums::<T, D>::default();
-            inner.grid.for_each_neighbour(&xa, fluid.pos, |b, r, r2| {
-                if b == a {
-                    return;
-                }
-                let dist = r2.sqrt();
-                let f = kernel.f(dist);
+            for p in inner.pairs.of(a) {
+                let (b, r, dist, f) = (p.b(), p.r, p.dist, p.f);
                 let vol_b = fluid.vol[b];
                 d += pair::continuity(rho_a, vol_b, &(va - fluid.vel[b]), f, &r);
                 if SHIFT {
@@ -103,10 +90,10 @@ pub fn run<
                         vol_b,
                     );
                 }
-            });
+            }
             if DUMMY || SHIFT {
-                contact.grid.for_each_neighbour(&xa, walls.pos, |w, r, r2| {
-                    let f = kernel.f(r2.sqrt());
+                for p in contact.pairs.of(a) {
+                    let (w, r, f) = (p.b(), p.r, p.f);
                     let vol_w = walls.vol[w];
                     if DUMMY {
                         d += pair::continuity(rho_a, vol_w, &(va - walls.vel[w]), f, &r);
@@ -114,7 +101,7 @@ pub fn run<
                     if SHIFT {
                         sums.add(vol_w, f, &r);
                     }
-                });
+                }
             }
             *out = d;
             if SHIFT {

@@ -19,7 +19,6 @@
 
 use super::momentum::mu_sum;
 use super::{Contact, Inner, pair};
-use crate::kernel::Kernel;
 use crate::real::{Real, Vector};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::matrix_free::conjugate_gradient::{
@@ -131,8 +130,7 @@ impl LinOp<f64> for ParallelCsr<'_> {
 
 /// Assembles the system for the current positions, densities and viscosities, with the fluid
 /// view's velocities as v*. None when it has more entries than 32-bit indices hold.
-fn assemble<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
-    kernel: &K,
+fn assemble<T: Real, const D: usize, const MODE: u8>(
     eps2: T,
     dt: f64,
     inner: Inner<'_, T, D>,
@@ -161,7 +159,6 @@ fn assemble<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
                 rhs: Vec::with_capacity(end - start),
             };
             for a in start..end {
-                let xa = fluid.pos[a];
                 let m_a = fluid.mass[a].to_f64();
                 let inv_rho_a = T::one() / fluid.rho[a];
                 let mu_a = fluid.visc[a];
@@ -172,36 +169,31 @@ fn assemble<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
                 for (r, v) in rhs.iter_mut().zip(fluid.vel[a].iter()) {
                     *r = m_a * v.to_f64();
                 }
-                inner.grid.for_each_neighbour(&xa, fluid.pos, |b, _r, r2| {
-                    if b == a {
-                        return;
-                    }
-                    let f = kernel.f(r2.sqrt());
+                for p in inner.pairs.of(a) {
+                    let (b, f, r2) = (p.b(), p.f, p.r2());
                     let mu = mu_sum::<T, MODE>(mu_a, fluid.visc[b], fluid.material[b] == mat_a);
                     let rate = pair::laminar_rate(fluid.vol[b], mu, inv_rho_a, f, r2, inv_r2e(r2));
                     let k = -dt * m_a * rate.to_f64();
                     c.cols.push(b as u32);
                     c.vals.push(-k);
                     diag += k;
-                });
-                contact
-                    .grid
-                    .for_each_neighbour(&xa, walls.pos, |w, _r, r2| {
-                        let f = kernel.f(r2.sqrt());
-                        let rate = pair::laminar_rate(
-                            walls.vol[w],
-                            mu_a + mu_a,
-                            inv_rho_a,
-                            f,
-                            r2,
-                            inv_r2e(r2),
-                        );
-                        let k = -dt * m_a * rate.to_f64();
-                        diag += k;
-                        for (r, v) in rhs.iter_mut().zip(walls.vel_visc[w].iter()) {
-                            *r += k * v.to_f64();
-                        }
-                    });
+                }
+                for p in contact.pairs.of(a) {
+                    let (w, f, r2) = (p.b(), p.f, p.r2());
+                    let rate = pair::laminar_rate(
+                        walls.vol[w],
+                        mu_a + mu_a,
+                        inv_rho_a,
+                        f,
+                        r2,
+                        inv_r2e(r2),
+                    );
+                    let k = -dt * m_a * rate.to_f64();
+                    diag += k;
+                    for (r, v) in rhs.iter_mut().zip(walls.vel_visc[w].iter()) {
+                        *r += k * v.to_f64();
+                    }
+                }
                 c.cols.push(a as u32);
                 c.vals.push(diag);
                 c.counts.push((c.cols.len() - before) as u32);
@@ -262,8 +254,7 @@ pub fn entries_estimate(n: u64, support_over_dp: f64, dim: usize) -> u64 {
 /// The velocities after the backward-Euler viscous step of length `dt`, starting from the fluid
 /// view's velocities v* (the state after the explicit forces); `MODE` is the laminar mode of
 /// the momentum pass (1: mu_a + mu_b; 2: harmonic mean across materials).
-pub fn solve<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
-    kernel: &K,
+pub fn solve<T: Real, const D: usize, const MODE: u8>(
     eps2: T,
     dt: f64,
     inner: Inner<'_, T, D>,
@@ -273,7 +264,7 @@ pub fn solve<T: Real, K: Kernel<T>, const D: usize, const MODE: u8>(
     let fluid = inner.fluid;
     let n = fluid.pos.len();
     let clock = std::time::Instant::now();
-    let Some(sys) = assemble::<T, K, D, MODE>(kernel, eps2, dt, inner, contact) else {
+    let Some(sys) = assemble::<T, D, MODE>(eps2, dt, inner, contact) else {
         // Refused at build time by `entries_estimate`; counted, never silent.
         stats.failed += 1;
         return fluid.vel.to_vec();

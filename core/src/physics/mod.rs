@@ -13,6 +13,7 @@ pub mod shifting;
 pub mod strain_rate;
 
 use crate::grid::CellGrid;
+use crate::pairs::PairList;
 use crate::real::{Real, Vector};
 
 /// Calls a pass with each of its runtime switches turned into a const generic argument: the
@@ -47,28 +48,30 @@ macro_rules! const_dispatch {
 }
 pub(crate) use const_dispatch;
 
-/// The fluid-fluid ("inner") relation a pass walks: the fluid's fields and the neighbour grid
-/// they were last sorted into. A pass walks it as `inner.grid.for_each_neighbour(x,
-/// fluid.pos, ..)` with `fluid = inner.fluid`, so that the walk and the pair terms index the
-/// same slice: a walk method on the context that read the slice itself cost 5-8% of the f64
-/// dam-break bench (measured; the likely cause, bounds checks the compiler no longer drops,
-/// is not confirmed).
+/// The fluid-fluid ("inner") relation a pass walks: the fluid's fields, the neighbour grid
+/// they were last sorted into, and the pairs found at these positions (`pairs`). The passes
+/// that run at the step's positions read `pairs`; those that walk from another set (walls,
+/// bodies, gauges) or before the list is built walk `grid`.
 #[derive(Clone, Copy)]
 pub struct Inner<'a, T: Real, const D: usize> {
     /// The fluid particles.
     pub fluid: FluidView<'a, T, D>,
     /// Their neighbour grid.
     pub grid: &'a CellGrid<T, D>,
+    /// Every fluid particle's fluid neighbours, itself left out.
+    pub pairs: &'a PairList<T, D>,
 }
 
 /// The fluid-wall ("contact") relation a pass walks: the wall particles' fields (static walls
-/// and bodies) and their neighbour grid.
+/// and bodies), their neighbour grid, and every fluid particle's wall neighbours.
 #[derive(Clone, Copy)]
 pub struct Contact<'a, T: Real, const D: usize> {
     /// The wall particles.
     pub walls: WallView<'a, T, D>,
     /// Their neighbour grid.
     pub grid: &'a CellGrid<T, D>,
+    /// Every fluid particle's wall neighbours.
+    pub pairs: &'a PairList<T, D>,
 }
 
 /// Read-only view of the fluid fields a pass needs.

@@ -3,7 +3,6 @@
 
 use super::pair::{ContactTerms, WallPair};
 use super::{Contact, Inner, MIN_CHUNK, pair};
-use crate::kernel::Kernel;
 use crate::real::{Real, Vector};
 use rayon::prelude::*;
 
@@ -56,21 +55,14 @@ pub const RIEMANN: u8 = 2;
 /// harmonic mean 4 mu_a mu_b / (mu_a + mu_b) for pairs of two materials; `SCHEME`: [`PLAIN`],
 /// [`ARTIFICIAL`] or [`RIEMANN`]; `DUMMY`: wall particles enter the pressure sum with their
 /// extrapolated pressure. The wall repulsion always acts where walls exist.
-pub fn run<
-    T: Real,
-    K: Kernel<T>,
-    const D: usize,
-    const LAMINAR: u8,
-    const SCHEME: u8,
-    const DUMMY: bool,
->(
-    kernel: &K,
+pub fn run<T: Real, const D: usize, const LAMINAR: u8, const SCHEME: u8, const DUMMY: bool>(
     c: &MomentumConsts<T, D>,
     inner: Inner<'_, T, D>,
     contact: Contact<'_, T, D>,
     out: &mut [Vector<T, D>],
 ) {
     let (fluid, walls) = (inner.fluid, contact.walls);
+    debug_assert_eq!(inner.pairs.len(), fluid.pos.len());
     let mu_sum = mu_sum::<T, LAMINAR>;
     let terms = ContactTerms {
         dummy: DUMMY,
@@ -84,7 +76,6 @@ pub fn run<
         .enumerate()
         .with_min_len(MIN_CHUNK)
         .for_each(|(a, out)| {
-            let xa = fluid.pos[a];
             let va = fluid.vel[a];
             let rho_a = fluid.rho[a];
             let inv_rho_a = T::one() / rho_a;
@@ -92,12 +83,8 @@ pub fn run<
             let mu_a = fluid.visc[a];
             let mat_a = fluid.material[a];
             let mut acc = c.gravity - c.pressure_gradient * inv_rho_a;
-            inner.grid.for_each_neighbour(&xa, fluid.pos, |b, r, r2| {
-                if b == a {
-                    return;
-                }
-                let dist = r2.sqrt();
-                let f = kernel.f(dist);
+            for p in inner.pairs.of(a) {
+                let (b, r, dist, f) = (p.b(), p.r, p.dist, p.f);
                 let vol_b = fluid.vol[b];
                 let v_ab = va - fluid.vel[b];
                 if SCHEME == RIEMANN {
@@ -120,6 +107,7 @@ pub fn run<
                     acc += pair::pressure(vol_b, p_a, fluid.pres[b], inv_rho_a, f, &r);
                 }
                 if LAMINAR > 0 || SCHEME == ARTIFICIAL {
+                    let r2 = p.r2();
                     let inv_r2e = T::one() / (r2 + c.eps2);
                     if LAMINAR > 0 {
                         acc += pair::laminar(
@@ -143,8 +131,9 @@ pub fn run<
                         );
                     }
                 }
-            });
-            contact.grid.for_each_neighbour(&xa, walls.pos, |w, r, r2| {
+            }
+            for p in contact.pairs.of(a) {
+                let (w, r) = (p.b(), p.r);
                 // No-slip: the wall particle's viscous velocity (its own for repulsive walls).
                 let pair = WallPair {
                     vol_w: walls.vol[w],
@@ -152,9 +141,9 @@ pub fn run<
                     p_w: walls.pres[w],
                     inv_rho_a,
                     mu_a,
-                    f: kernel.f(r2.sqrt()),
+                    f: p.f,
                     r,
-                    r2,
+                    r2: p.r2(),
                     v_visc: va - walls.vel_visc[w],
                     rho_a,
                     rho_w: walls.rho[w],
@@ -167,7 +156,7 @@ pub fn run<
                     has_normal: SCHEME == RIEMANN && walls.normal[w].norm_squared() > T::zero(),
                 };
                 pair::wall_contact(&mut acc, &terms, &pair);
-            });
+            }
             *out = acc;
         });
 }

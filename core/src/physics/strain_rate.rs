@@ -8,7 +8,6 @@
 //! gamma_dot -> 0 is eta + tau_y m.
 
 use super::{Contact, Inner, MIN_CHUNK};
-use crate::kernel::Kernel;
 use crate::real::Real;
 use nalgebra::SMatrix;
 use rayon::prelude::*;
@@ -48,8 +47,7 @@ impl<T: Real> BinghamParams<T> {
 }
 
 /// gamma_dot of every fluid particle; Bingham particles' viscosity set to eta_eff.
-pub fn run<T: Real, K: Kernel<T>, const D: usize>(
-    kernel: &K,
+pub fn run<T: Real, const D: usize>(
     bingham: &[Option<BinghamParams<T>>],
     inner: Inner<'_, T, D>,
     contact: Contact<'_, T, D>,
@@ -63,20 +61,16 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize>(
         .enumerate()
         .with_min_len(MIN_CHUNK)
         .for_each(|(a, (g_out, mu_out))| {
-            let xa = fluid.pos[a];
             let va = fluid.vel[a];
             let mut l = SMatrix::<T, D, D>::zeros();
-            inner.grid.for_each_neighbour(&xa, fluid.pos, |b, r, r2| {
-                if b == a {
-                    return;
-                }
-                let f = kernel.f(r2.sqrt());
-                l += (fluid.vel[b] - va) * (r * (fluid.vol[b] * f)).transpose();
-            });
-            contact.grid.for_each_neighbour(&xa, walls.pos, |w, r, r2| {
-                let f = kernel.f(r2.sqrt());
-                l += (walls.vel_visc[w] - va) * (r * (walls.vol[w] * f)).transpose();
-            });
+            for p in inner.pairs.of(a) {
+                let b = p.b();
+                l += (fluid.vel[b] - va) * (p.r * (fluid.vol[b] * p.f)).transpose();
+            }
+            for p in contact.pairs.of(a) {
+                let w = p.b();
+                l += (walls.vel_visc[w] - va) * (p.r * (walls.vol[w] * p.f)).transpose();
+            }
             let d = (l + l.transpose()) * T::of(0.5);
             let gamma = (d.component_mul(&d).sum() * T::of(2.0)).sqrt();
             *g_out = gamma;

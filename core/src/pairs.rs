@@ -1,0 +1,216 @@
+//! Pair lists: the neighbours of every fluid particle, found once per step and read by every
+//! pass at those positions (continuity, strain rate, momentum, implicit viscosity).
+//!
+//! Before, each pass walked the cell grid itself and recomputed r, |r| and F(|r|) for every
+//! pair: the search and the kernel took about 70% of a step, and continuity and momentum did
+//! both at the same positions. A list stores, per pair, the neighbour's index, x_ab, |x_ab|
+//! and F_ab = W'(r)/r, in the order the grid visits them, so every sum adds the same terms in
+//! the same order as the grid walk did: results are bitwise those of the walk, and do not
+//! depend on the thread count (each particle's list is built by one task, in grid order).
+//!
+//! The list is cut into chunks of [`CHUNK`] particles, each built by one task into its own
+//! buffers (kept from step to step, so a step allocates nothing once the lists have grown),
+//! which leaves no serial phase in the build.
+
+use crate::grid::CellGrid;
+use crate::kernel::Kernel;
+use crate::real::{Real, Vector};
+use rayon::prelude::*;
+
+/// log2 of the particles per chunk.
+const CHUNK_BITS: u32 = 8;
+/// Particles per chunk (and per build task).
+pub const CHUNK: usize = 1 << CHUNK_BITS;
+
+/// One pair a-b as a pass reads it.
+#[derive(Clone, Copy, Debug)]
+pub struct Pair<T: Real, const D: usize> {
+    /// x_ab = x_a - x_b, with the periodic image of b next to a (m).
+    pub r: Vector<T, D>,
+    /// |x_ab| (m).
+    pub dist: T,
+    /// F_ab = W'(|x_ab|) / |x_ab|, so that grad_a W_ab = F_ab x_ab.
+    pub f: T,
+    /// Index of b in its particle set.
+    pub other: u32,
+}
+
+impl<T: Real, const D: usize> Pair<T, D> {
+    /// |x_ab|^2, as the grid walk computes it (the same value, bit for bit).
+    #[inline(always)]
+    pub fn r2(&self) -> T {
+        self.r.norm_squared()
+    }
+
+    /// Index of b.
+    #[inline(always)]
+    pub fn b(&self) -> usize {
+        self.other as usize
+    }
+}
+
+#[derive(Clone, Debug, Default)]
+struct Chunk<T: Real, const D: usize> {
+    /// start[k]..start[k + 1] indexes `pairs` for the chunk's k-th particle.
+    start: Vec<u32>,
+    pairs: Vec<Pair<T, D>>,
+}
+
+/// The pairs of one particle set (the fluid) with another (the fluid itself, or the walls)
+/// within the kernel support.
+#[derive(Clone, Debug, Default)]
+pub struct PairList<T: Real, const D: usize> {
+    chunks: Vec<Chunk<T, D>>,
+    len: usize,
+}
+
+impl<T: Real, const D: usize> PairList<T, D> {
+    /// Finds, for every position of `xs`, the particles of `others` (sorted into `grid`)
+    /// strictly within the kernel's support, in the grid's visiting order. With `same_set`
+    /// (`others` is `xs`) a particle is not its own neighbour.
+    pub fn build<K: Kernel<T>>(
+        &mut self,
+        kernel: &K,
+        xs: &[Vector<T, D>],
+        grid: &CellGrid<T, D>,
+        others: &[Vector<T, D>],
+        same_set: bool,
+    ) {
+        let n = xs.len();
+        self.len = n;
+        self.chunks.resize_with(n.div_ceil(CHUNK), Default::default);
+        self.chunks
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(c, chunk)| {
+                chunk.start.clear();
+                chunk.pairs.clear();
+                chunk.start.push(0);
+                let first = c * CHUNK;
+                for (a, x) in xs
+                    .iter()
+                    .enumerate()
+                    .take((first + CHUNK).min(n))
+                    .skip(first)
+                {
+                    grid.for_each_neighbour(x, others, |b, r, r2| {
+                        if same_set && b == a {
+                            return;
+                        }
+                        let dist = r2.sqrt();
+                        chunk.pairs.push(Pair {
+                            r,
+                            dist,
+                            f: kernel.f(dist),
+                            other: b as u32,
+                        });
+                    });
+                    chunk.start.push(chunk.pairs.len() as u32);
+                }
+            });
+    }
+
+    /// The pairs of particle `a`.
+    #[inline(always)]
+    pub fn of(&self, a: usize) -> &[Pair<T, D>] {
+        let chunk = &self.chunks[a >> CHUNK_BITS];
+        let k = a & (CHUNK - 1);
+        &chunk.pairs[chunk.start[k] as usize..chunk.start[k + 1] as usize]
+    }
+
+    /// Number of particles the list was built for.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// True when it was built for no particle.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Number of pairs.
+    pub fn pairs(&self) -> usize {
+        self.chunks.iter().map(|c| c.pairs.len()).sum()
+    }
+
+    /// Bytes the list holds (its buffers' capacities).
+    pub fn bytes(&self) -> usize {
+        self.chunks
+            .iter()
+            .map(|c| {
+                c.pairs.capacity() * std::mem::size_of::<Pair<T, D>>()
+                    + c.start.capacity() * std::mem::size_of::<u32>()
+            })
+            .sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::WendlandC2;
+
+    /// The list holds exactly what the grid walk visits, in its order, with the walk's r2.
+    fn matches_the_walk<T: Real, const D: usize>() {
+        let h = 0.026;
+        let kernel = WendlandC2::<T>::new(h, D);
+        let support = 2.0 * h;
+        let mut grid = CellGrid::<T, D>::new(&[0.0; D], &[0.3; D], &[true; D], support);
+        // A lattice with a deterministic jitter, more particles than one chunk.
+        let per_axis = if D == 2 { 30 } else { 9 };
+        let total = (0..D).fold(1usize, |n, _| n * per_axis);
+        let xs: Vec<Vector<T, D>> = (0..total)
+            .map(|i| {
+                let mut rest = i;
+                Vector::<T, D>::from_fn(|_, _| {
+                    let k = rest % per_axis;
+                    rest /= per_axis;
+                    let jitter = ((i * 7919 + k * 104_729) % 1000) as f64 * 1e-6;
+                    T::of((k as f64 + 0.5) * 0.3 / per_axis as f64 + jitter)
+                })
+            })
+            .collect();
+        grid.rebuild(&xs);
+        let mut list = PairList::<T, D>::default();
+        list.build(&kernel, &xs, &grid, &xs, true);
+        assert_eq!(list.len(), xs.len());
+        assert!(xs.len() > CHUNK);
+        let mut count = 0;
+        for (a, x) in xs.iter().enumerate() {
+            let mut walk = Vec::new();
+            grid.for_each_neighbour(x, &xs, |b, r, r2| {
+                if b != a {
+                    walk.push((b, r, r2));
+                }
+            });
+            let got = list.of(a);
+            assert_eq!(got.len(), walk.len(), "particle {a}");
+            for (p, (b, r, r2)) in got.iter().zip(&walk) {
+                assert_eq!(p.b(), *b);
+                assert_eq!(p.r, *r);
+                assert_eq!(p.r2().to_f64().to_bits(), r2.to_f64().to_bits());
+                assert_eq!(p.dist, r2.sqrt());
+                assert_eq!(p.f, kernel.f(r2.sqrt()));
+            }
+            count += walk.len();
+        }
+        assert_eq!(list.pairs(), count);
+        assert!(list.bytes() >= count * std::mem::size_of::<Pair<T, D>>());
+        // A rebuild for fewer particles drops the rest.
+        list.build(&kernel, &xs[..10], &grid, &xs, true);
+        assert_eq!(list.len(), 10);
+        assert_eq!(list.of(9).len(), {
+            let mut n = 0;
+            grid.for_each_neighbour(&xs[9], &xs, |b, _, _| n += usize::from(b != 9));
+            n
+        });
+    }
+
+    #[test]
+    fn the_list_is_the_grid_walk() {
+        matches_the_walk::<f64, 2>();
+        matches_the_walk::<f32, 2>();
+        matches_the_walk::<f64, 3>();
+        matches_the_walk::<f32, 3>();
+    }
+}
