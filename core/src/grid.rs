@@ -1,11 +1,18 @@
-//! Uniform cell grid for the neighbour search: cell size >= kernel support, counting sort of
-//! particles by cell, and a gather loop over the 3^D cells around a point. Periodic axes wrap
-//! with the image shift applied to the neighbour's position.
+//! Uniform cell grid for the neighbour search: cells of at least half the kernel support,
+//! counting sort of particles by cell, and a gather loop over the 5^D cells around a point.
+//! Periodic axes wrap with the image shift applied to the neighbour's position.
+//!
+//! Half-support cells: the 5^D block covers (5/4)^D of the support's square or cube where 3^D
+//! cells of the full support cover (6/4)^D, so a walk tests 31% fewer candidates in 2D and
+//! 42% fewer in 3D, for 5^(D-1) runs of cells along x instead of 3^(D-1).
 //!
 //! The order in which neighbours are visited depends only on positions (cells in a fixed order,
 //! particles in a cell by index), so sums are identical for any number of threads.
 
 use crate::real::{Real, Vector};
+
+/// Cells visited on each side of a point's cell along each axis (cells are half the support).
+const REACH: usize = 2;
 
 /// Cell grid over a box, rebuilt from positions with a counting sort.
 #[derive(Clone, Debug)]
@@ -25,10 +32,12 @@ pub struct CellGrid<T: Real, const D: usize> {
 }
 
 impl<T: Real, const D: usize> CellGrid<T, D> {
-    /// Grid covering `[min, max]` with cells of at least `support`. A periodic axis is divided
-    /// into whole cells over exactly its length (it must hold 3 or more); other axes get one
-    /// margin cell on each side.
+    /// Grid covering `[min, max]` with cells of at least half of `support`. A periodic axis is
+    /// divided into whole cells over exactly its length (at least five, so that no neighbour
+    /// is visited twice; the scene makes such an axis three supports long or more); other
+    /// axes get two margin cells on each side.
     pub fn new(min: &[f64], max: &[f64], periodic: &[bool], support: f64) -> Self {
+        let cell = 0.5 * support;
         let mut origin = Vector::<T, D>::zeros();
         let mut inv_cell = Vector::<T, D>::zeros();
         let mut period = Vector::<T, D>::zeros();
@@ -37,17 +46,17 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
         for d in 0..D {
             let len = max[d] - min[d];
             if periodic.get(d).copied().unwrap_or(false) {
-                let n = ((len / support).floor() as usize).max(3);
+                let n = ((len / cell).floor() as usize).max(REACH * 2 + 1);
                 dims[d] = n;
                 origin[d] = T::of(min[d]);
                 inv_cell[d] = T::of(n as f64 / len);
                 period[d] = T::of(len);
                 per[d] = true;
             } else {
-                let n = (len / support).ceil() as usize + 2;
+                let n = (len / cell).ceil() as usize + 2 * REACH;
                 dims[d] = n;
-                origin[d] = T::of(min[d] - support);
-                inv_cell[d] = T::of(1.0 / support);
+                origin[d] = T::of(min[d] - REACH as f64 * cell);
+                inv_cell[d] = T::of(1.0 / cell);
             }
         }
         let mut strides = [1usize; D];
@@ -131,16 +140,17 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
         F: FnMut(usize, Vector<T, D>, T),
     {
         let c = self.coord(x);
-        // Cells adjacent along x are adjacent in memory, so each row of up to three cells
-        // along x is one contiguous run of `sorted`; only the 3^(D-1) rows are enumerated.
+        // Cells adjacent along x are adjacent in memory, so each row of up to five cells
+        // along x is one contiguous run of `sorted`; only the 5^(D-1) rows are enumerated.
         let nx = self.dims[0] as isize;
         let cx = c[0] as isize;
         // Runs along x as (first cell, last cell, shift along x): one run, or two when a
         // periodic x axis wraps.
-        let mut runs = [(0usize, 0usize, T::zero()); 3];
+        let reach = REACH as isize;
+        let mut runs = [(0usize, 0usize, T::zero()); 2 * REACH + 1];
         let mut nruns = 0;
         if self.periodic[0] {
-            for dx in -1isize..=1 {
+            for dx in -reach..=reach {
                 let mut cd = cx + dx;
                 let mut sh = T::zero();
                 if cd < 0 {
@@ -160,20 +170,20 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
             }
         } else {
             runs[0] = (
-                (cx - 1).max(0) as usize,
-                (cx + 1).min(nx - 1) as usize,
+                (cx - reach).max(0) as usize,
+                (cx + reach).min(nx - 1) as usize,
                 T::zero(),
             );
             nruns = 1;
         }
-        let mut off = [0usize; D]; // offsets of axes 1.. as 0, 1, 2 meaning -1, 0, +1
+        let mut off = [0usize; D]; // offsets of axes 1.. as 0..=2 REACH meaning -REACH..=REACH
         'rows: loop {
             let mut row = 0usize;
             let mut shift = Vector::<T, D>::zeros();
             let mut valid = true;
             for d in 1..D {
                 let n = self.dims[d] as isize;
-                let mut cd = c[d] as isize + off[d] as isize - 1;
+                let mut cd = c[d] as isize + off[d] as isize - reach;
                 if cd < 0 || cd >= n {
                     if self.periodic[d] {
                         shift[d] = if cd < 0 {
@@ -212,7 +222,7 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
                     break 'rows;
                 }
                 off[d] += 1;
-                if off[d] < 3 {
+                if off[d] <= 2 * REACH {
                     break;
                 }
                 off[d] = 0;

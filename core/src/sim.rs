@@ -188,7 +188,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             .zip(rho.par_iter())
             .zip(mass.par_iter())
             .zip(material.par_iter())
-            .with_min_len(4096)
+            .with_min_len(1024)
             .for_each(|((((p, v), &r), &m), &mat)| {
                 *p = eos.pressure(r, rho0[mat as usize]);
                 *v = m / r;
@@ -261,7 +261,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             .vel
             .par_iter()
             .zip(self.fluid.acc.par_iter())
-            .with_min_len(4096)
+            .with_min_len(1024)
             .map(|(v, a)| (v.norm_squared().to_f64(), a.norm_squared().to_f64()))
             .reduce(|| (0.0, 0.0), |x, y| (x.0.max(y.0), x.1.max(y.1)));
         let h = self.params.resolution.h();
@@ -317,7 +317,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 .zip(acc.par_iter())
                 .zip(rho.par_iter_mut())
                 .zip(shift.par_iter())
-                .with_min_len(4096)
+                .with_min_len(1024)
                 .for_each(|((((x, v), a), r), s)| {
                     *v += a * half;
                     *x += *v * dt;
@@ -351,7 +351,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             let FluidParticles { rho, drho, .. } = &mut self.fluid;
             rho.par_iter_mut()
                 .zip(drho.par_iter())
-                .with_min_len(4096)
+                .with_min_len(1024)
                 .for_each(|(r, d)| *r += *d * dt);
         }
         self.update_pressure();
@@ -368,7 +368,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             let FluidParticles { vel, acc, .. } = &mut self.fluid;
             vel.par_iter_mut()
                 .zip(acc.par_iter())
-                .with_min_len(4096)
+                .with_min_len(1024)
                 .for_each(|(v, a)| *v += a * half);
         }
         if self.plan.implicit_viscosity {
@@ -496,7 +496,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 .surface
                 .par_iter_mut()
                 .zip(shift.par_iter())
-                .with_min_len(4096)
+                .with_min_len(1024)
                 .for_each(|(f, sh)| *f = sh.surface);
         }
         self.fluid.drho = drho;
