@@ -7,7 +7,8 @@
 //! energy (kinetic + potential + elastic, of the live particles). Besides running to the end,
 //! the cases assert that the energy never grows by more than 1% of the initial potential
 //! energy above its start (the scheme only dissipates, and excluded particles take their
-//! energy with them) and that the excluded mass stays under 2%.
+//! energy with them) and that the excluded mass stays under 2% (the thin layer: 5%, see
+//! `THIN_LAYER_EXCLUDED`).
 //!
 //! The default suite runs them at 0.04 m (25 particles across the column's width); the
 //! ignored `_fine` tests run the dam break at 0.02 m and 0.01 m, as the table asks.
@@ -83,17 +84,27 @@ fn run_hard<T: Real>(label: &str, scene: &Scene) -> Figures {
     f
 }
 
-fn check(f: &Figures, scene: &Scene) {
+/// The excluded-mass bound of the dam breaks: splashes, not a failing run. At 0.04 m one
+/// particle is 0.08% of the dam break's water, and the runs exclude 0 to 3 of them (the tips
+/// of thin jets whose density falls below the band).
+const DAM_BREAK_EXCLUDED: f64 = 0.02;
+
+/// The thin layer's bound: the default `max_excluded` (5%), the limit at which a run stops.
+/// Its 320 particles (one is 0.31% of the mass) thin out at the front until some leave the
+/// density band, and which ones do is chaotic: one build with the particles reordered every
+/// 25 (the default), 24, 26 or 10 steps, a change of summation order only, excluded 3, 12, 6
+/// and 7 particles in f32 and 5, 5, 8 and 9 in f64 (0.9% to 3.7%). A 2% bound measured the
+/// summation order, not the scheme.
+const THIN_LAYER_EXCLUDED: f64 = 0.05;
+
+fn check(f: &Figures, scene: &Scene, excluded_bound: f64) {
     assert!(
         (f.ran_to - scene.duration).abs() < 1e-9,
         "ran to {}",
         f.ran_to
     );
-    // Splashes, not a failing run: at 0.04 m one particle is 0.08% of the dam break's water,
-    // and the runs exclude 0 to 3 of them (the tips of thin jets whose density falls below
-    // the band); the thin layer's 320 particles lose 0 to 3.
     assert!(
-        f.excluded_fraction < 0.02,
+        f.excluded_fraction < excluded_bound,
         "{:.3}% of the mass excluded",
         100.0 * f.excluded_fraction
     );
@@ -148,37 +159,53 @@ fn thin_layer_on_a_slope(dp: f64, until: f64) -> Scene {
 #[test]
 fn dam_break_runs_through_impact_and_overturning_f64() {
     let s = dam_break(0.04, 2.5);
-    check(&run_hard::<f64>("dam break", &s), &s);
+    check(&run_hard::<f64>("dam break", &s), &s, DAM_BREAK_EXCLUDED);
 }
 
 #[test]
 fn dam_break_runs_through_impact_and_overturning_f32() {
     let s = dam_break(0.04, 2.5);
-    check(&run_hard::<f32>("dam break", &s), &s);
+    check(&run_hard::<f32>("dam break", &s), &s, DAM_BREAK_EXCLUDED);
 }
 
 #[test]
 fn dam_break_onto_a_box_runs_to_2_s_f64() {
     let s = dam_break_onto_a_box(0.04, 2.0);
-    check(&run_hard::<f64>("dam break onto a box", &s), &s);
+    check(
+        &run_hard::<f64>("dam break onto a box", &s),
+        &s,
+        DAM_BREAK_EXCLUDED,
+    );
 }
 
 #[test]
 fn dam_break_onto_a_box_runs_to_2_s_f32() {
     let s = dam_break_onto_a_box(0.04, 2.0);
-    check(&run_hard::<f32>("dam break onto a box", &s), &s);
+    check(
+        &run_hard::<f32>("dam break onto a box", &s),
+        &s,
+        DAM_BREAK_EXCLUDED,
+    );
 }
 
 #[test]
 fn a_thin_layer_runs_down_a_slope_f64() {
     let s = thin_layer_on_a_slope(0.02, 1.5);
-    check(&run_hard::<f64>("thin layer on a slope", &s), &s);
+    check(
+        &run_hard::<f64>("thin layer on a slope", &s),
+        &s,
+        THIN_LAYER_EXCLUDED,
+    );
 }
 
 #[test]
 fn a_thin_layer_runs_down_a_slope_f32() {
     let s = thin_layer_on_a_slope(0.02, 1.5);
-    check(&run_hard::<f32>("thin layer on a slope", &s), &s);
+    check(
+        &run_hard::<f32>("thin layer on a slope", &s),
+        &s,
+        THIN_LAYER_EXCLUDED,
+    );
 }
 
 #[test]
@@ -186,8 +213,8 @@ fn a_thin_layer_runs_down_a_slope_f32() {
 fn dam_break_runs_through_impact_and_overturning_fine() {
     for dp in [0.02, 0.01] {
         let s = dam_break(dp, 2.5);
-        check(&run_hard::<f64>("dam break", &s), &s);
-        check(&run_hard::<f32>("dam break", &s), &s);
+        check(&run_hard::<f64>("dam break", &s), &s, DAM_BREAK_EXCLUDED);
+        check(&run_hard::<f32>("dam break", &s), &s, DAM_BREAK_EXCLUDED);
     }
 }
 
@@ -195,6 +222,14 @@ fn dam_break_runs_through_impact_and_overturning_fine() {
 #[ignore = "long (dam break onto a box to 2 s at 0.02 m in f64 and f32: 6 minutes on 2 cores beside other runs)"]
 fn dam_break_onto_a_box_runs_to_2_s_fine() {
     let s = dam_break_onto_a_box(0.02, 2.0);
-    check(&run_hard::<f64>("dam break onto a box", &s), &s);
-    check(&run_hard::<f32>("dam break onto a box", &s), &s);
+    check(
+        &run_hard::<f64>("dam break onto a box", &s),
+        &s,
+        DAM_BREAK_EXCLUDED,
+    );
+    check(
+        &run_hard::<f32>("dam break onto a box", &s),
+        &s,
+        DAM_BREAK_EXCLUDED,
+    );
 }
