@@ -1,13 +1,22 @@
 //! `slidewave bench`: particle-steps per second on the standard 2D dam break (a 1 m x 2 m
-//! column in a 4 m x 3 m tank), counting fluid and wall particles, with the front position at
-//! the end time.
+//! column in a 4 m x 3 m tank), counting fluid and wall particles, with simulated seconds per
+//! wall second and the front position at the end time.
+//!
+//! Timings on a shared machine drift by 10-30% over minutes, so a speed-up is only worth the
+//! ratio of runs made side by side. `--rounds N` runs every row N times, round by round (row
+//! 1, row 2, ..., then row 1 again), and reports the median. `--baseline-binary BIN` runs
+//! another build's `bench` (any version with `--csv`) for the same row right before each of
+//! this build's runs, so both see the same machine, and prints the ratios of the medians.
+//! `--baseline FILE` compares with a stored `--json` or `--csv` of an earlier bench instead
+//! (not interleaved: the output says so).
 
 use crate::Precision;
 use crate::progress::Reporter;
 use crate::solve::{SolveError, solve};
+use serde::{Deserialize, Serialize};
 use slidewave_cases::benchmark_dam_break;
 use slidewave_core::runner::RunOptions;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// The runs of a bench: every spacing x precision x thread count.
@@ -20,70 +29,452 @@ pub struct Grid {
     pub threads: Vec<usize>,
 }
 
-/// Runs the grid to `until` (default: the benchmark's 0.2 s) and prints a table; progress
-/// goes to stderr unless `quiet`.
-pub fn run(grid: &Grid, until: Option<f64>, csv: Option<&Path>, quiet: bool) -> ExitCode {
-    let until = until.unwrap_or(benchmark_dam_break(0.02).duration);
-    let header = "spacing_m,precision,threads,fluid_particles,wall_particles,steps,wall_s,particle_steps_per_s,front_m";
-    let mut rows = vec![header.to_string()];
-    println!(
-        "| dp (m) | precision | threads | particles (fluid + wall) | steps | wall s | particle-steps/s | front at {until} s (m) |"
-    );
-    println!("|---|---|---|---|---|---|---|---|");
-    for &dp in &grid.spacings {
-        let mut scene = benchmark_dam_break(dp);
-        scene.duration = until;
-        for &p in &grid.precisions {
-            for &t in &grid.threads {
-                let opts = RunOptions::quiet(until, t);
-                let mut reporter = Reporter::new(quiet, 10.0);
-                let result = solve(&scene, p, &opts, &mut |_| {}, &mut |p| reporter.update(p));
-                reporter.finish();
-                match result {
-                    Ok(o) => {
-                        let r = &o.report;
-                        println!(
-                            "| {dp} | {} | {} | {} + {} | {} | {:.2} | {:.3e} | {:.3} |",
-                            r.precision,
-                            r.threads,
-                            r.fluid_particles,
-                            r.wall_particles,
-                            r.steps,
-                            r.wall_seconds,
-                            r.particle_steps_per_second,
-                            o.front
-                        );
-                        rows.push(format!(
-                            "{dp},{},{},{},{},{},{:.4},{:.6e},{:.5}",
-                            r.precision,
-                            r.threads,
-                            r.fluid_particles,
-                            r.wall_particles,
-                            r.steps,
-                            r.wall_seconds,
-                            r.particle_steps_per_second,
-                            o.front
-                        ));
-                    }
-                    Err(SolveError::Build(e)) => {
-                        eprintln!("error: {e}");
+/// What a bench runs and what it compares with.
+pub struct Settings<'a> {
+    /// End time (default: the benchmark's 0.2 s).
+    pub until: Option<f64>,
+    /// Runs per row, interleaved across rows; the median is reported.
+    pub rounds: usize,
+    /// Write the table as CSV here.
+    pub csv: Option<&'a Path>,
+    /// Write the table as JSON here.
+    pub json: Option<&'a Path>,
+    /// A stored bench (`--json` or `--csv`) to print ratios against.
+    pub baseline: Option<&'a Path>,
+    /// Another build of slidewave to run interleaved, as the baseline.
+    pub baseline_binary: Option<&'a Path>,
+    /// No progress display.
+    pub quiet: bool,
+}
+
+/// One row of a bench: the median over its rounds.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Row {
+    /// Particle spacing (m).
+    pub spacing_m: f64,
+    /// `f32` or `f64`.
+    pub precision: String,
+    /// Worker threads.
+    pub threads: usize,
+    /// Fluid particles.
+    pub fluid_particles: usize,
+    /// Wall particles.
+    pub wall_particles: usize,
+    /// Steps to the end time.
+    pub steps: u64,
+    /// Wall-clock seconds (median over the rounds).
+    pub wall_s: f64,
+    /// (fluid + wall particles) x steps / wall_s.
+    pub particle_steps_per_s: f64,
+    /// Simulated seconds per wall-clock second.
+    #[serde(default)]
+    pub simulated_s_per_wall_s: f64,
+    /// Front at the end time (m): the largest fluid x plus half a spacing.
+    pub front_m: f64,
+}
+
+impl Row {
+    fn same_case(&self, other: &Row) -> bool {
+        self.precision == other.precision
+            && self.threads == other.threads
+            && (self.spacing_m - other.spacing_m).abs() <= 1e-9 * self.spacing_m
+    }
+}
+
+/// A bench as `--json` writes it.
+#[derive(Debug, Serialize, Deserialize)]
+pub struct Report {
+    /// slidewave version that ran it.
+    pub version: String,
+    /// End time of every run (s).
+    pub until_s: f64,
+    /// Runs per row.
+    pub rounds: usize,
+    /// The rows.
+    pub rows: Vec<Row>,
+}
+
+const CSV_HEADER: &str = "spacing_m,precision,threads,fluid_particles,wall_particles,steps,wall_s,particle_steps_per_s,front_m,simulated_s_per_wall_s";
+
+/// Runs the grid and prints its table (and the ratios against a baseline); progress goes to
+/// stderr unless `quiet`. Exit 2 on bad input (an unreadable baseline), 1 when a run fails.
+pub fn run(grid: &Grid, s: &Settings<'_>) -> ExitCode {
+    let until = s.until.unwrap_or(benchmark_dam_break(0.02).duration);
+    let stored = match s.baseline.map(read_baseline).transpose() {
+        Ok(b) => b,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let cases: Vec<(f64, Precision, usize)> = grid
+        .spacings
+        .iter()
+        .flat_map(|&dp| {
+            grid.precisions
+                .iter()
+                .flat_map(move |&p| grid.threads.iter().map(move |&t| (dp, p, t)))
+        })
+        .collect();
+    let mut ours: Vec<Vec<Row>> = vec![Vec::new(); cases.len()];
+    let mut theirs: Vec<Vec<Row>> = vec![Vec::new(); cases.len()];
+    for round in 0..s.rounds.max(1) {
+        for (k, &(dp, p, t)) in cases.iter().enumerate() {
+            if let Some(bin) = s.baseline_binary {
+                match run_other(bin, dp, p, t, until) {
+                    Ok(row) => theirs[k].push(row),
+                    Err(e) => {
+                        eprintln!("error: the baseline binary: {e}");
                         return ExitCode::from(2);
-                    }
-                    Err(SolveError::Run(e)) => {
-                        eprintln!("error: benchmark run failed: {e}");
-                        return ExitCode::from(1);
                     }
                 }
             }
+            match run_one(dp, p, t, until, s.quiet) {
+                Ok(row) => ours[k].push(row),
+                Err(code) => return code,
+            }
+            if !s.quiet && s.rounds > 1 {
+                eprintln!("round {} of {}: row {} done", round + 1, s.rounds, k + 1);
+            }
         }
     }
-    if let Some(path) = csv {
-        let mut text = rows.join("\n");
-        text.push('\n');
-        if let Err(e) = slidewave_core::io::atomic::write_string_atomic(path, &text) {
-            eprintln!("error: cannot write {}: {e}", path.display());
-            return ExitCode::from(1);
-        }
+    let rows: Vec<Row> = ours.iter().map(|r| median(r)).collect();
+    print_table(&rows, until);
+    let baseline: Option<(Vec<Row>, &str)> = if s.baseline_binary.is_some() {
+        Some((
+            theirs.iter().map(|r| median(r)).collect(),
+            "the baseline binary, run interleaved with this build",
+        ))
+    } else {
+        stored.map(|b| {
+            (
+                b,
+                "a stored bench (not interleaved: machine drift is not cancelled)",
+            )
+        })
+    };
+    if let Some((base, what)) = &baseline {
+        print_ratios(&rows, base, what);
+    }
+    if let Err(e) = write_outputs(&rows, until, s) {
+        eprintln!("error: {e}");
+        return ExitCode::from(1);
     }
     ExitCode::SUCCESS
+}
+
+/// One run of this build.
+fn run_one(
+    dp: f64,
+    p: Precision,
+    threads: usize,
+    until: f64,
+    quiet: bool,
+) -> Result<Row, ExitCode> {
+    let mut scene = benchmark_dam_break(dp);
+    scene.duration = until;
+    let opts = RunOptions::quiet(until, threads);
+    let mut reporter = Reporter::new(quiet, 10.0);
+    let result = solve(&scene, p, &opts, &mut |_| {}, &mut |p| reporter.update(p));
+    reporter.finish();
+    match result {
+        Ok(o) => {
+            let r = &o.report;
+            Ok(Row {
+                spacing_m: dp,
+                precision: r.precision.clone(),
+                threads: r.threads,
+                fluid_particles: r.fluid_particles,
+                wall_particles: r.wall_particles,
+                steps: r.steps,
+                wall_s: r.wall_seconds,
+                particle_steps_per_s: r.particle_steps_per_second,
+                simulated_s_per_wall_s: speed(until, r.wall_seconds),
+                front_m: o.front,
+            })
+        }
+        Err(SolveError::Build(e)) => {
+            eprintln!("error: {e}");
+            Err(ExitCode::from(2))
+        }
+        Err(SolveError::Run(e)) => {
+            eprintln!("error: benchmark run failed: {e}");
+            Err(ExitCode::from(1))
+        }
+    }
+}
+
+fn speed(until: f64, wall: f64) -> f64 {
+    if wall > 0.0 { until / wall } else { 0.0 }
+}
+
+/// One run of another build's `bench` for one row, read back from its CSV.
+fn run_other(bin: &Path, dp: f64, p: Precision, threads: usize, until: f64) -> Result<Row, String> {
+    let dir = std::env::temp_dir().join(format!("slidewave-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let csv = dir.join("baseline.csv");
+    let status = std::process::Command::new(bin)
+        .args(["bench", "--quiet", "--spacings", &dp.to_string()])
+        .args([
+            "--precisions",
+            precision_name(p),
+            "--threads",
+            &threads.to_string(),
+        ])
+        .args(["--until", &until.to_string(), "--csv"])
+        .arg(&csv)
+        .stdout(std::process::Stdio::null())
+        .status()
+        .map_err(|e| format!("cannot start {}: {e}", bin.display()))?;
+    if !status.success() {
+        return Err(format!("{} bench ended with {status}", bin.display()));
+    }
+    let rows = read_csv(&csv)?;
+    let _ = std::fs::remove_dir_all(&dir);
+    rows.into_iter()
+        .next()
+        .ok_or_else(|| format!("{} bench wrote no row", bin.display()))
+}
+
+fn precision_name(p: Precision) -> &'static str {
+    match p {
+        Precision::F32 => "f32",
+        Precision::F64 => "f64",
+    }
+}
+
+/// The row of the median wall time (the rounds of one row take the same steps).
+fn median(runs: &[Row]) -> Row {
+    let mut sorted = runs.to_vec();
+    sorted.sort_by(|a, b| a.wall_s.total_cmp(&b.wall_s));
+    sorted[sorted.len() / 2].clone()
+}
+
+fn print_table(rows: &[Row], until: f64) {
+    println!(
+        "| dp (m) | precision | threads | particles (fluid + wall) | steps | wall s | particle-steps/s | simulated s / wall s | front at {until} s (m) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for r in rows {
+        println!(
+            "| {} | {} | {} | {} + {} | {} | {:.2} | {:.3e} | {:.4} | {:.3} |",
+            r.spacing_m,
+            r.precision,
+            r.threads,
+            r.fluid_particles,
+            r.wall_particles,
+            r.steps,
+            r.wall_s,
+            r.particle_steps_per_s,
+            r.simulated_s_per_wall_s,
+            r.front_m
+        );
+    }
+}
+
+/// Ratios of this build's rows to the baseline's matching rows (same spacing, precision and
+/// threads): > 1 is faster.
+fn print_ratios(rows: &[Row], base: &[Row], what: &str) {
+    println!("\nagainst {what}:");
+    println!(
+        "| dp (m) | precision | threads | particle-steps/s ratio | simulated s / wall s ratio | steps (baseline) | front change (spacings) |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    for r in rows {
+        match base.iter().find(|b| b.same_case(r)) {
+            Some(b) => println!(
+                "| {} | {} | {} | {:.3} | {:.3} | {} ({}) | {:+.3} |",
+                r.spacing_m,
+                r.precision,
+                r.threads,
+                r.particle_steps_per_s / b.particle_steps_per_s,
+                b.wall_s / r.wall_s,
+                r.steps,
+                b.steps,
+                (r.front_m - b.front_m) / r.spacing_m
+            ),
+            None => println!(
+                "| {} | {} | {} | no baseline row | | | |",
+                r.spacing_m, r.precision, r.threads
+            ),
+        }
+    }
+}
+
+fn write_outputs(rows: &[Row], until: f64, s: &Settings<'_>) -> Result<(), String> {
+    if let Some(path) = s.csv {
+        let mut text = String::from(CSV_HEADER);
+        text.push('\n');
+        for r in rows {
+            text += &format!(
+                "{},{},{},{},{},{},{:.4},{:.6e},{:.5},{:.6}\n",
+                r.spacing_m,
+                r.precision,
+                r.threads,
+                r.fluid_particles,
+                r.wall_particles,
+                r.steps,
+                r.wall_s,
+                r.particle_steps_per_s,
+                r.front_m,
+                r.simulated_s_per_wall_s
+            );
+        }
+        write(path, &text)?;
+    }
+    if let Some(path) = s.json {
+        let report = Report {
+            version: env!("CARGO_PKG_VERSION").to_string(),
+            until_s: until,
+            rounds: s.rounds.max(1),
+            rows: rows.to_vec(),
+        };
+        let text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
+        write(path, &(text + "\n"))?;
+    }
+    Ok(())
+}
+
+fn write(path: &Path, text: &str) -> Result<(), String> {
+    slidewave_core::io::atomic::write_string_atomic(path, text)
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// A stored bench: the JSON of `--json`, or the CSV of `--csv` (of this or an earlier
+/// version, which lacks the simulated-seconds column).
+fn read_baseline(path: &Path) -> Result<Vec<Row>, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read the baseline {}: {e}", path.display()))?;
+    if text.trim_start().starts_with('{') {
+        let r: Report = serde_json::from_str(&text)
+            .map_err(|e| format!("{} is not a bench JSON: {e}", path.display()))?;
+        return Ok(r.rows);
+    }
+    read_csv_text(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn read_csv(path: &PathBuf) -> Result<Vec<Row>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    read_csv_text(&text)
+}
+
+fn read_csv_text(text: &str) -> Result<Vec<Row>, String> {
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines
+        .next()
+        .ok_or("an empty file, not a bench CSV")?
+        .split(',')
+        .collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .ok_or(format!("not a bench CSV: no column {name}"))
+    };
+    let names = [
+        "spacing_m",
+        "precision",
+        "threads",
+        "fluid_particles",
+        "wall_particles",
+        "steps",
+        "wall_s",
+        "particle_steps_per_s",
+        "front_m",
+    ];
+    let idx = names.map(col);
+    let idx: Vec<usize> = idx.into_iter().collect::<Result<_, _>>()?;
+    let mut rows = Vec::new();
+    for (n, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+        let f: Vec<&str> = line.split(',').collect();
+        let get = |k: usize| {
+            f.get(idx[k])
+                .copied()
+                .ok_or(format!("line {}: too few fields", n + 2))
+        };
+        let num = |k: usize| {
+            get(k)?
+                .trim()
+                .parse::<f64>()
+                .map_err(|_| format!("line {}: {} is not a number", n + 2, names[k]))
+        };
+        let until_wall = num(6)?;
+        rows.push(Row {
+            spacing_m: num(0)?,
+            precision: get(1)?.trim().to_string(),
+            threads: num(2)? as usize,
+            fluid_particles: num(3)? as usize,
+            wall_particles: num(4)? as usize,
+            steps: num(5)? as u64,
+            wall_s: until_wall,
+            particle_steps_per_s: num(7)?,
+            simulated_s_per_wall_s: 0.0,
+            front_m: num(8)?,
+        });
+    }
+    Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(wall: f64) -> Row {
+        Row {
+            spacing_m: 0.02,
+            precision: "f64".into(),
+            threads: 1,
+            fluid_particles: 5000,
+            wall_particles: 1518,
+            steps: 1731,
+            wall_s: wall,
+            particle_steps_per_s: 6518.0 * 1731.0 / wall,
+            simulated_s_per_wall_s: 0.2 / wall,
+            front_m: 1.44157,
+        }
+    }
+
+    #[test]
+    fn the_median_is_the_middle_run() {
+        let runs = [row(7.0), row(5.0), row(6.0)];
+        assert_eq!(median(&runs).wall_s, 6.0);
+        assert_eq!(median(&runs[..1]).wall_s, 7.0);
+    }
+
+    #[test]
+    fn a_stored_csv_of_an_earlier_version_reads_back() {
+        // The header of the versions before the simulated-seconds column.
+        let text = "spacing_m,precision,threads,fluid_particles,wall_particles,steps,wall_s,particle_steps_per_s,front_m\n0.02,f64,1,5000,1518,1731,7.4124,1.522135e6,1.44157\n";
+        let rows = read_csv_text(text).expect("reads");
+        assert_eq!(rows.len(), 1);
+        assert!(rows[0].same_case(&row(1.0)));
+        assert_eq!(rows[0].steps, 1731);
+        assert_eq!(rows[0].front_m, 1.44157);
+        assert!(read_csv_text("a,b\n1,2\n").is_err());
+        assert!(read_csv_text("").is_err());
+        let bad = text.replace("7.4124", "seven");
+        assert!(read_csv_text(&bad).unwrap_err().contains("line 2"));
+    }
+
+    #[test]
+    fn a_json_report_reads_back_as_its_rows() {
+        let report = Report {
+            version: "x".into(),
+            until_s: 0.2,
+            rounds: 3,
+            rows: vec![row(5.0)],
+        };
+        let dir = std::env::temp_dir().join(format!("slidewave-bench-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("b.json");
+        std::fs::write(&path, serde_json::to_string(&report).unwrap()).unwrap();
+        assert_eq!(read_baseline(&path).unwrap(), vec![row(5.0)]);
+        std::fs::write(&path, "{ not json").unwrap();
+        assert!(
+            read_baseline(&path)
+                .unwrap_err()
+                .contains("not a bench JSON")
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

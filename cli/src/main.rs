@@ -223,7 +223,9 @@ enum Command {
         run: RunArgs,
     },
     /// Benchmark: the standard 2D dam break (1 m x 2 m column, 4 m x 3 m tank) at several spacings,
-    /// precisions and thread counts; prints particle-steps per second and the front at 0.2 s.
+    /// precisions and thread counts; prints particle-steps per second, simulated seconds per
+    /// wall second and the front at 0.2 s, and with --baseline or --baseline-binary the
+    /// ratios against an earlier bench or build.
     Bench {
         #[command(flatten)]
         grid: GridArgs,
@@ -232,6 +234,19 @@ enum Command {
         /// Also write the table as CSV to this file.
         #[arg(long)]
         csv: Option<PathBuf>,
+        /// Also write the table as JSON to this file (what --baseline reads).
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Run every row this many times, round by round, and report the median.
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100))]
+        rounds: u32,
+        /// Print the ratios against a stored bench (its --json or --csv).
+        #[arg(long, conflicts_with = "baseline_binary")]
+        baseline: Option<PathBuf>,
+        /// Print the ratios against another build of slidewave, whose bench runs each row
+        /// right before this build does, so that both see the same machine.
+        #[arg(long)]
+        baseline_binary: Option<PathBuf>,
         /// No progress display (the table is printed all the same).
         #[arg(long)]
         quiet: bool,
@@ -346,13 +361,26 @@ fn main() -> ExitCode {
             grid,
             until,
             csv,
+            json,
+            rounds,
+            baseline,
+            baseline_binary,
             quiet,
         } => {
             let (grid, until) = match (grid.get(), until.get()) {
                 (Ok(g), Ok(t)) => (g, t),
                 (Err(code), _) | (_, Err(code)) => return code,
             };
-            bench::run(&grid, until, csv.as_deref(), quiet)
+            let settings = bench::Settings {
+                until,
+                rounds: rounds as usize,
+                csv: csv.as_deref(),
+                json: json.as_deref(),
+                baseline: baseline.as_deref(),
+                baseline_binary: baseline_binary.as_deref(),
+                quiet,
+            };
+            bench::run(&grid, &settings)
         }
         Command::Study {
             what: StudyKind::Viscosity,

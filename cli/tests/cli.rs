@@ -401,3 +401,59 @@ fn signals_end_a_run_cleanly_with_its_report() {
         let _ = std::fs::remove_dir_all(&d);
     }
 }
+
+/// `bench --json` writes what `--baseline` reads; `--baseline-binary` runs another build
+/// interleaved (here the same one) and prints the ratios; a missing baseline is bad input.
+#[test]
+fn bench_compares_with_a_stored_bench_and_with_another_build() {
+    let d = tmp("bench");
+    let json = d.join("bench.json");
+    let tiny = ["--spacings", "0.1", "--precisions", "f64", "--threads", "1"];
+    let out = bin()
+        .arg("bench")
+        .args(tiny)
+        .args(["--until", "0.02", "--rounds", "2", "--quiet", "--json"])
+        .arg(&json)
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).expect("json")).expect("parses");
+    let row = &report["rows"][0];
+    assert_eq!(row["precision"], "f64");
+    assert_eq!(report["rounds"], 2);
+    assert!(row["simulated_s_per_wall_s"].as_f64().expect("number") > 0.0);
+    for baseline in [
+        vec!["--baseline".to_string(), json.display().to_string()],
+        vec![
+            "--baseline-binary".to_string(),
+            env!("CARGO_BIN_EXE_slidewave").to_string(),
+        ],
+    ] {
+        let out = bin()
+            .arg("bench")
+            .args(tiny)
+            .args(["--until", "0.02", "--quiet"])
+            .args(&baseline)
+            .output()
+            .expect("runs");
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(out.status.code(), Some(0), "{text}");
+        // The same code and case: the same steps and front, whatever the machine did.
+        let line = text
+            .lines()
+            .find(|l| l.starts_with("| 0.1 | f64 | 1 |") && l.contains("+0.000"))
+            .unwrap_or_else(|| panic!("no ratio row in:\n{text}"));
+        let steps = row["steps"].as_u64().expect("steps");
+        assert!(line.contains(&format!("| {steps} ({steps}) |")), "{line}");
+    }
+    let out = bin()
+        .arg("bench")
+        .args(tiny)
+        .args(["--until", "0.02", "--quiet", "--baseline"])
+        .arg(d.join("missing.json"))
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read the baseline"));
+}
