@@ -643,6 +643,7 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
             s.params.wall_rho0,
             &s.params.gravity,
             s.inner(),
+            &s.contact_pairs,
             &mut walls,
             static_count,
         );

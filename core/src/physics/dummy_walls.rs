@@ -12,26 +12,47 @@
 //! Body particles keep p_w >= 0 (a body's wake may hold a negative gauge pressure, which
 //! must not switch its wall off). Every wall particle's density, which the continuity pass
 //! uses, comes from max(p_w, 0).
+//!
+//! Only wall particles within the support of some fluid particle have fluid neighbours; the
+//! fluid's contact pair list names them, so the others take the no-fluid state without a
+//! walk (in the 3D dam break 11,616 wall particles stand beside 2,000 fluid ones, and the
+//! walk over all of them took a fifth of a step). The pair criterion is symmetric, so this is
+//! the state the walk would give them.
 
 use super::{Inner, MIN_CHUNK};
 use crate::eos::Tait;
 use crate::kernel::Kernel;
+use crate::pairs::PairList;
 use crate::particles::WallParticles;
 use crate::real::{Real, Vector};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Updates `pres`, `rho` and `vel_visc` of every wall particle from the fluid; the first
 /// `static_count` are static walls (negative pressure kept), the rest body particles.
+/// `contact` is every fluid particle's wall neighbours at the current positions.
+#[allow(clippy::too_many_arguments)]
 pub fn run<T: Real, K: Kernel<T>, const D: usize>(
     kernel: &K,
     eos: &Tait<T>,
     rho0: T,
     gravity: &Vector<T, D>,
     inner: Inner<'_, T, D>,
+    contact: &PairList<T, D>,
     walls: &mut WallParticles<T, D>,
     static_count: usize,
 ) {
     let fluid = inner.fluid;
+    debug_assert_eq!(contact.len(), fluid.pos.len());
+    let near: Vec<AtomicBool> = (0..walls.len()).map(|_| AtomicBool::new(false)).collect();
+    (0..contact.len())
+        .into_par_iter()
+        .with_min_len(MIN_CHUNK)
+        .for_each(|a| {
+            for p in contact.of(a) {
+                near[p.b()].store(true, Ordering::Relaxed);
+            }
+        });
     let WallParticles {
         pos,
         vel,
@@ -51,18 +72,21 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize>(
         .enumerate()
         .with_min_len(MIN_CHUNK)
         .for_each(|(w, (((p_out, rho_out), vol_out), v_out))| {
-            let xw = pos[w];
             let mut sw = T::zero();
             let mut sp = T::zero();
             let mut srx = Vector::<T, D>::zeros();
             let mut sv = Vector::<T, D>::zeros();
-            inner.grid.for_each_neighbour(&xw, fluid.pos, |f, r, r2| {
-                let wk = kernel.w(r2.sqrt());
-                sw += wk;
-                sp += fluid.pres[f] * wk;
-                srx += r * (fluid.rho[f] * wk);
-                sv += fluid.vel[f] * wk;
-            });
+            if near[w].load(Ordering::Relaxed) {
+                inner
+                    .grid
+                    .for_each_neighbour(&pos[w], fluid.pos, |f, r, r2| {
+                        let wk = kernel.w(r2.sqrt());
+                        sw += wk;
+                        sp += fluid.pres[f] * wk;
+                        srx += r * (fluid.rho[f] * wk);
+                        sv += fluid.vel[f] * wk;
+                    });
+            }
             if sw > T::zero() {
                 let p = (sp + (gravity - acc[w]).dot(&srx)) / sw;
                 let p_plus = if p > T::zero() { p } else { T::zero() };
