@@ -85,6 +85,14 @@ pub fn benchmark_dam_break(spacing: f64) -> Scene {
     s
 }
 
+/// The 3D benchmark dam break: `dam_break_3d` run to 0.2 s (about 100,000 particles at
+/// 0.015 m: 38,000 fluid in the column, the rest in the tank's walls).
+pub fn benchmark_dam_break_3d(spacing: f64) -> Scene {
+    let mut s = dam_break_3d(spacing, 0.2);
+    s.name = format!("dam-break-3d-bench-dp{spacing}");
+    s
+}
+
 /// 3D dam break: column `[0, 0.4] x [0, 0.4] x [0, 0.8]` m in an open tank 1.6 x 0.4 x 1.0 m.
 pub fn dam_break_3d(spacing: f64, duration: f64) -> Scene {
     let size = [1.6, 0.4, 1.0];

@@ -1,6 +1,7 @@
 //! `slidewave bench`: particle-steps per second on the standard 2D dam break (a 1 m x 2 m
-//! column in a 4 m x 3 m tank), counting fluid and wall particles, with simulated seconds per
-//! wall second and the front position at the end time.
+//! column in a 4 m x 3 m tank), or with `--dimension 3` on the 3D dam break (a 0.4 m x 0.4 m
+//! x 0.8 m column in a 1.6 m x 0.4 m tank), counting fluid and wall particles, with simulated
+//! seconds per wall second and the front position at the end time.
 //!
 //! Timings on a shared machine drift by 10-30% over minutes, so a speed-up is only worth the
 //! ratio of runs made side by side. `--rounds N` runs every row N times, round by round (row
@@ -14,13 +15,16 @@ use crate::Precision;
 use crate::progress::Reporter;
 use crate::solve::{SolveError, solve};
 use serde::{Deserialize, Serialize};
-use slidewave_cases::benchmark_dam_break;
+use slidewave_cases::{benchmark_dam_break, benchmark_dam_break_3d};
 use slidewave_core::runner::RunOptions;
+use slidewave_core::scene::Scene;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// The runs of a bench: every spacing x precision x thread count.
 pub struct Grid {
+    /// 2 (the standard 2D dam break) or 3 (the 3D dam break).
+    pub dimension: usize,
     /// Particle spacings (m).
     pub spacings: Vec<f64>,
     /// Precisions.
@@ -50,6 +54,9 @@ pub struct Settings<'a> {
 /// One row of a bench: the median over its rounds.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Row {
+    /// 2 or 3 (benches before this field were 2D).
+    #[serde(default = "two")]
+    pub dimension: usize,
     /// Particle spacing (m).
     pub spacing_m: f64,
     /// `f32` or `f64`.
@@ -73,9 +80,14 @@ pub struct Row {
     pub front_m: f64,
 }
 
+fn two() -> usize {
+    2
+}
+
 impl Row {
     fn same_case(&self, other: &Row) -> bool {
-        self.precision == other.precision
+        self.dimension == other.dimension
+            && self.precision == other.precision
             && self.threads == other.threads
             && (self.spacing_m - other.spacing_m).abs() <= 1e-9 * self.spacing_m
     }
@@ -94,12 +106,14 @@ pub struct Report {
     pub rows: Vec<Row>,
 }
 
-const CSV_HEADER: &str = "spacing_m,precision,threads,fluid_particles,wall_particles,steps,wall_s,particle_steps_per_s,front_m,simulated_s_per_wall_s";
+const CSV_HEADER: &str = "dimension,spacing_m,precision,threads,fluid_particles,wall_particles,steps,wall_s,particle_steps_per_s,front_m,simulated_s_per_wall_s";
 
 /// Runs the grid and prints its table (and the ratios against a baseline); progress goes to
 /// stderr unless `quiet`. Exit 2 on bad input (an unreadable baseline), 1 when a run fails.
 pub fn run(grid: &Grid, s: &Settings<'_>) -> ExitCode {
-    let until = s.until.unwrap_or(benchmark_dam_break(0.02).duration);
+    let until = s
+        .until
+        .unwrap_or(bench_scene(grid.dimension, 0.02).duration);
     let stored = match s.baseline.map(read_baseline).transpose() {
         Ok(b) => b,
         Err(e) => {
@@ -121,7 +135,7 @@ pub fn run(grid: &Grid, s: &Settings<'_>) -> ExitCode {
     for round in 0..s.rounds.max(1) {
         for (k, &(dp, p, t)) in cases.iter().enumerate() {
             if let Some(bin) = s.baseline_binary {
-                match run_other(bin, dp, p, t, until) {
+                match run_other(bin, grid.dimension, dp, p, t, until) {
                     Ok(row) => theirs[k].push(row),
                     Err(e) => {
                         eprintln!("error: the baseline binary: {e}");
@@ -129,7 +143,7 @@ pub fn run(grid: &Grid, s: &Settings<'_>) -> ExitCode {
                     }
                 }
             }
-            match run_one(dp, p, t, until, s.quiet) {
+            match run_one(grid.dimension, dp, p, t, until, s.quiet) {
                 Ok(row) => ours[k].push(row),
                 Err(code) => return code,
             }
@@ -165,13 +179,14 @@ pub fn run(grid: &Grid, s: &Settings<'_>) -> ExitCode {
 
 /// One run of this build.
 fn run_one(
+    dimension: usize,
     dp: f64,
     p: Precision,
     threads: usize,
     until: f64,
     quiet: bool,
 ) -> Result<Row, ExitCode> {
-    let mut scene = benchmark_dam_break(dp);
+    let mut scene = bench_scene(dimension, dp);
     scene.duration = until;
     let opts = RunOptions::quiet(until, threads);
     let mut reporter = Reporter::new(quiet, 10.0);
@@ -181,6 +196,7 @@ fn run_one(
         Ok(o) => {
             let r = &o.report;
             Ok(Row {
+                dimension,
                 spacing_m: dp,
                 precision: r.precision.clone(),
                 threads: r.threads,
@@ -209,12 +225,34 @@ fn speed(until: f64, wall: f64) -> f64 {
 }
 
 /// One run of another build's `bench` for one row, read back from its CSV.
-fn run_other(bin: &Path, dp: f64, p: Precision, threads: usize, until: f64) -> Result<Row, String> {
+/// The benchmark scene of a dimension.
+fn bench_scene(dimension: usize, dp: f64) -> Scene {
+    if dimension == 3 {
+        benchmark_dam_break_3d(dp)
+    } else {
+        benchmark_dam_break(dp)
+    }
+}
+
+fn run_other(
+    bin: &Path,
+    dimension: usize,
+    dp: f64,
+    p: Precision,
+    threads: usize,
+    until: f64,
+) -> Result<Row, String> {
     let dir = std::env::temp_dir().join(format!("slidewave-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let csv = dir.join("baseline.csv");
     let status = std::process::Command::new(bin)
         .args(["bench", "--quiet", "--spacings", &dp.to_string()])
+        // Earlier versions, which knew only the 2D bench, have no --dimension.
+        .args(if dimension == 3 {
+            vec!["--dimension", "3"]
+        } else {
+            vec![]
+        })
         .args([
             "--precisions",
             precision_name(p),
@@ -252,12 +290,13 @@ fn median(runs: &[Row]) -> Row {
 
 fn print_table(rows: &[Row], until: f64) {
     println!(
-        "| dp (m) | precision | threads | particles (fluid + wall) | steps | wall s | particle-steps/s | simulated s / wall s | front at {until} s (m) |"
+        "| case | dp (m) | precision | threads | particles (fluid + wall) | steps | wall s | particle-steps/s | simulated s / wall s | front at {until} s (m) |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
         println!(
-            "| {} | {} | {} | {} + {} | {} | {:.2} | {:.3e} | {:.4} | {:.3} |",
+            "| {}D | {} | {} | {} | {} + {} | {} | {:.2} | {:.3e} | {:.4} | {:.3} |",
+            r.dimension,
             r.spacing_m,
             r.precision,
             r.threads,
@@ -277,13 +316,14 @@ fn print_table(rows: &[Row], until: f64) {
 fn print_ratios(rows: &[Row], base: &[Row], what: &str) {
     println!("\nagainst {what}:");
     println!(
-        "| dp (m) | precision | threads | particle-steps/s ratio | simulated s / wall s ratio | steps (baseline) | front change (spacings) |"
+        "| case | dp (m) | precision | threads | particle-steps/s ratio | simulated s / wall s ratio | steps (baseline) | front change (spacings) |"
     );
-    println!("|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|");
     for r in rows {
         match base.iter().find(|b| b.same_case(r)) {
             Some(b) => println!(
-                "| {} | {} | {} | {:.3} | {:.3} | {} ({}) | {:+.3} |",
+                "| {}D | {} | {} | {} | {:.3} | {:.3} | {} ({}) | {:+.3} |",
+                r.dimension,
                 r.spacing_m,
                 r.precision,
                 r.threads,
@@ -294,8 +334,8 @@ fn print_ratios(rows: &[Row], base: &[Row], what: &str) {
                 (r.front_m - b.front_m) / r.spacing_m
             ),
             None => println!(
-                "| {} | {} | {} | no baseline row | | | |",
-                r.spacing_m, r.precision, r.threads
+                "| {}D | {} | {} | {} | no baseline row | | | |",
+                r.dimension, r.spacing_m, r.precision, r.threads
             ),
         }
     }
@@ -307,7 +347,8 @@ fn write_outputs(rows: &[Row], until: f64, s: &Settings<'_>) -> Result<(), Strin
         text.push('\n');
         for r in rows {
             text += &format!(
-                "{},{},{},{},{},{},{:.4},{:.6e},{:.5},{:.6}\n",
+                "{},{},{},{},{},{},{},{:.4},{:.6e},{:.5},{:.6}\n",
+                r.dimension,
                 r.spacing_m,
                 r.precision,
                 r.threads,
@@ -399,7 +440,16 @@ fn read_csv_text(text: &str) -> Result<Vec<Row>, String> {
                 .map_err(|_| format!("line {}: {} is not a number", n + 2, names[k]))
         };
         let until_wall = num(6)?;
+        // Benches before the dimension column were 2D.
+        let dimension = match header.iter().position(|h| *h == "dimension") {
+            Some(k) => f
+                .get(k)
+                .and_then(|v| v.trim().parse().ok())
+                .ok_or(format!("line {}: dimension is not 2 or 3", n + 2))?,
+            None => 2,
+        };
         rows.push(Row {
+            dimension,
             spacing_m: num(0)?,
             precision: get(1)?.trim().to_string(),
             threads: num(2)? as usize,
@@ -421,6 +471,7 @@ mod tests {
 
     fn row(wall: f64) -> Row {
         Row {
+            dimension: 2,
             spacing_m: 0.02,
             precision: "f64".into(),
             threads: 1,

@@ -176,6 +176,7 @@ impl GridArgs {
             .map(|t| checked_threads(t.get()))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(bench::Grid {
+            dimension: 2,
             spacings: self.spacings.clone(),
             precisions: self.precisions.clone(),
             threads,
@@ -229,6 +230,10 @@ enum Command {
     Bench {
         #[command(flatten)]
         grid: GridArgs,
+        /// 2: the standard 2D dam break; 3: the 3D dam break (0.4 x 0.4 x 0.8 m column in a
+        /// 1.6 x 0.4 x 1.0 m tank; about 100,000 particles at --spacings 0.015).
+        #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
+        dimension: u8,
         #[command(flatten)]
         until: UntilArg,
         /// Also write the table as CSV to this file.
@@ -359,6 +364,7 @@ fn main() -> ExitCode {
         }
         Command::Bench {
             grid,
+            dimension,
             until,
             csv,
             json,
@@ -367,10 +373,11 @@ fn main() -> ExitCode {
             baseline_binary,
             quiet,
         } => {
-            let (grid, until) = match (grid.get(), until.get()) {
+            let (mut grid, until) = match (grid.get(), until.get()) {
                 (Ok(g), Ok(t)) => (g, t),
                 (Err(code), _) | (_, Err(code)) => return code,
             };
+            grid.dimension = dimension as usize;
             let settings = bench::Settings {
                 until,
                 rounds: rounds as usize,

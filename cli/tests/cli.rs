@@ -442,7 +442,7 @@ fn bench_compares_with_a_stored_bench_and_with_another_build() {
         // The same code and case: the same steps and front, whatever the machine did.
         let line = text
             .lines()
-            .find(|l| l.starts_with("| 0.1 | f64 | 1 |") && l.contains("+0.000"))
+            .find(|l| l.starts_with("| 2D | 0.1 | f64 | 1 |") && l.contains("+0.000"))
             .unwrap_or_else(|| panic!("no ratio row in:\n{text}"));
         let steps = row["steps"].as_u64().expect("steps");
         assert!(line.contains(&format!("| {steps} ({steps}) |")), "{line}");
