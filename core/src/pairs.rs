@@ -17,8 +17,8 @@ use crate::kernel::Kernel;
 use crate::real::{Real, Vector};
 use rayon::prelude::*;
 
-/// log2 of the particles per chunk.
-const CHUNK_BITS: u32 = 8;
+/// log2 of the particles per chunk (64, as `physics::MIN_CHUNK`).
+const CHUNK_BITS: u32 = 6;
 /// Particles per chunk (and per build task).
 pub const CHUNK: usize = 1 << CHUNK_BITS;
 

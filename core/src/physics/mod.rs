@@ -119,8 +119,11 @@ pub struct WallView<'a, T: Real, const D: usize> {
     pub normal: &'a [Vector<T, D>],
 }
 
-/// Minimum number of particles per rayon task: large enough to amortise scheduling.
-pub const MIN_CHUNK: usize = 256;
+/// Minimum number of particles per rayon task: large enough to amortise scheduling, small
+/// enough that the last tasks of a pass leave no thread idle for long (64 rather than 256:
+/// the 2D bench at 0.02 m on two threads ran 3.25-3.39 s against 3.64-3.70 s, one thread
+/// 1-3% slower).
+pub const MIN_CHUNK: usize = 64;
 
 #[cfg(test)]
 mod tests {
