@@ -3,6 +3,8 @@
 //! One step (kick-drift-kick, position Verlet in the density; Monaghan 2005, section 6):
 //!   v^{n+1/2} = v^n + dt/2 a^n
 //!   x^{n+1}   = x^n + dt v^{n+1/2}
+//!   pairs     <- every fluid particle's neighbours at x^{n+1} (`pairs`, read by every pass
+//!                at these positions)
 //!   rho^{n+1} = rho^n + dt D(x^{n+1}, v^{n+1/2})          (continuity pass)
 //!   walls     <- extrapolated from (rho^{n+1}, v^{n+1/2})   (dummy walls only)
 //!   a^{n+1}   = a(x^{n+1}, rho^{n+1}, v^{n+1/2})           (momentum pass)
