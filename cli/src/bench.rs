@@ -311,8 +311,8 @@ fn print_table(rows: &[Row], until: f64) {
     }
 }
 
-/// Ratios of this build's rows to the baseline's matching rows (same spacing, precision and
-/// threads): > 1 is faster.
+/// Ratios of this build's rows to the baseline's matching rows (same dimension, spacing,
+/// precision and threads): > 1 is faster.
 fn print_ratios(rows: &[Row], base: &[Row], what: &str) {
     println!("\nagainst {what}:");
     println!(
@@ -328,7 +328,13 @@ fn print_ratios(rows: &[Row], base: &[Row], what: &str) {
                 r.precision,
                 r.threads,
                 r.particle_steps_per_s / b.particle_steps_per_s,
-                b.wall_s / r.wall_s,
+                // A stored CSV of an earlier version has no simulated-seconds column: then
+                // the wall times, which assumes the same --until.
+                if b.simulated_s_per_wall_s > 0.0 {
+                    r.simulated_s_per_wall_s / b.simulated_s_per_wall_s
+                } else {
+                    b.wall_s / r.wall_s
+                },
                 r.steps,
                 b.steps,
                 (r.front_m - b.front_m) / r.spacing_m
