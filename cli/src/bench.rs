@@ -281,7 +281,8 @@ fn precision_name(p: Precision) -> &'static str {
     }
 }
 
-/// The row of the median wall time (the rounds of one row take the same steps).
+/// The row of the median wall time, the slower of the middle two for an even count (the
+/// rounds of one row take the same steps).
 fn median(runs: &[Row]) -> Row {
     let mut sorted = runs.to_vec();
     sorted.sort_by(|a, b| a.wall_s.total_cmp(&b.wall_s));
