@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 use slidewave_cases::{benchmark_dam_break, benchmark_dam_break_3d};
 use slidewave_core::runner::RunOptions;
 use slidewave_core::scene::Scene;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 
 /// The runs of a bench: every spacing x precision x thread count.
@@ -401,7 +401,7 @@ fn read_baseline(path: &Path) -> Result<Vec<Row>, String> {
     read_csv_text(&text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-fn read_csv(path: &PathBuf) -> Result<Vec<Row>, String> {
+fn read_csv(path: &Path) -> Result<Vec<Row>, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     read_csv_text(&text)
 }
@@ -446,7 +446,7 @@ fn read_csv_text(text: &str) -> Result<Vec<Row>, String> {
                 .parse::<f64>()
                 .map_err(|_| format!("line {}: {} is not a number", n + 2, names[k]))
         };
-        let until_wall = num(6)?;
+        let wall_s = num(6)?;
         // Benches before the dimension column were 2D.
         let dimension = match header.iter().position(|h| *h == "dimension") {
             Some(k) => f
@@ -463,7 +463,7 @@ fn read_csv_text(text: &str) -> Result<Vec<Row>, String> {
             fluid_particles: num(3)? as usize,
             wall_particles: num(4)? as usize,
             steps: num(5)? as u64,
-            wall_s: until_wall,
+            wall_s,
             particle_steps_per_s: num(7)?,
             simulated_s_per_wall_s: 0.0,
             front_m: num(8)?,
