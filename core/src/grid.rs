@@ -139,6 +139,35 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
     where
         F: FnMut(usize, Vector<T, D>, T),
     {
+        let support2 = self.support2;
+        self.for_each_run(x, |run, shift| {
+            for &b in run {
+                let b = b as usize;
+                // x - (x_b + shift): the image of b next to x.
+                let r = x - positions[b] - shift;
+                let r2 = r.norm_squared();
+                if r2 < support2 {
+                    f(b, r, r2);
+                }
+            }
+        });
+    }
+
+    /// The squared kernel support the walk keeps pairs within (strictly).
+    #[inline(always)]
+    pub fn support2(&self) -> T {
+        self.support2
+    }
+
+    /// Calls `f(run, shift)` for every run of candidate neighbours of `x`, in the order
+    /// [`CellGrid::for_each_neighbour`] visits them: `run` holds particle indices (in the
+    /// order of `sorted`), and `shift` is the periodic image shift, so that a candidate b's
+    /// image next to x is x_b + shift. Candidates may lie outside the support.
+    #[inline(always)]
+    pub fn for_each_run<F>(&self, x: &Vector<T, D>, mut f: F)
+    where
+        F: FnMut(&[u32], Vector<T, D>),
+    {
         let c = self.coord(x);
         // Cells adjacent along x are adjacent in memory, so each row of up to five cells
         // along x is one contiguous run of `sorted`; only the 5^(D-1) rows are enumerated.
@@ -205,15 +234,7 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
                         self.cell_start[row + first] as usize,
                         self.cell_start[row + last + 1] as usize,
                     );
-                    for &b in &self.sorted[s..e] {
-                        let b = b as usize;
-                        // x - (x_b + shift): the image of b next to x.
-                        let r = x - positions[b] - shift;
-                        let r2 = r.norm_squared();
-                        if r2 < self.support2 {
-                            f(b, r, r2);
-                        }
-                    }
+                    f(&self.sorted[s..e], shift);
                 }
             }
             let mut d = 1;

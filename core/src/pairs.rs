@@ -35,6 +35,17 @@ pub struct Pair<T: Real, const D: usize> {
     pub other: u32,
 }
 
+impl<T: Real, const D: usize> Default for Pair<T, D> {
+    fn default() -> Self {
+        Pair {
+            r: Vector::<T, D>::zeros(),
+            dist: T::zero(),
+            f: T::zero(),
+            other: 0,
+        }
+    }
+}
+
 impl<T: Real, const D: usize> Pair<T, D> {
     /// |x_ab|^2, as the grid walk computes it (the same value, bit for bit).
     #[inline(always)]
@@ -54,6 +65,8 @@ struct Chunk<T: Real, const D: usize> {
     /// start[k]..start[k + 1] indexes `pairs` for the chunk's k-th particle.
     start: Vec<u32>,
     pairs: Vec<Pair<T, D>>,
+    /// Candidates of the particle being listed (reused; see `build`).
+    scratch: Vec<Pair<T, D>>,
 }
 
 /// The pairs of one particle set (the fluid) with another (the fluid itself, or the walls)
@@ -79,6 +92,7 @@ impl<T: Real, const D: usize> PairList<T, D> {
         let n = xs.len();
         self.len = n;
         self.chunks.resize_with(n.div_ceil(CHUNK), Default::default);
+        let support2 = grid.support2();
         self.chunks
             .par_iter_mut()
             .enumerate()
@@ -93,18 +107,44 @@ impl<T: Real, const D: usize> PairList<T, D> {
                     .take((first + CHUNK).min(n))
                     .skip(first)
                 {
-                    grid.for_each_neighbour(x, others, |b, r, r2| {
-                        if same_set && b == a {
-                            return;
+                    // Every candidate is written to the next free slot of `scratch`, and
+                    // the slot is kept only when the candidate is inside the support: a
+                    // compaction without a branch on the cut-off test, which half the
+                    // candidates fail at random (a branch there mispredicted about every
+                    // other time).
+                    let mut kept = 0usize;
+                    let scratch = &mut chunk.scratch;
+                    let x = *x;
+                    grid.for_each_run(&x, |run, shift| {
+                        if scratch.len() < kept + run.len() {
+                            scratch.resize(kept + run.len(), Pair::default());
                         }
-                        let dist = r2.sqrt();
-                        chunk.pairs.push(Pair {
-                            r,
-                            dist,
-                            f: kernel.f(dist),
-                            other: b as u32,
-                        });
+                        // Locals, so that the stores below cannot make the compiler reload
+                        // them through the closure's references.
+                        let slots = &mut scratch[kept..kept + run.len()];
+                        let (x, others, support2) = (x, others, support2);
+                        let own = if same_set { a as u32 } else { u32::MAX };
+                        let mut k = 0usize;
+                        for &b in run {
+                            // x - (x_b + shift): the image of b next to x.
+                            let r = x - others[b as usize] - shift;
+                            let r2 = r.norm_squared();
+                            slots[k] = Pair {
+                                r,
+                                dist: r2,
+                                f: T::zero(),
+                                other: b,
+                            };
+                            k += usize::from((r2 < support2) & (b != own));
+                        }
+                        kept += k;
                     });
+                    // The kernel for the kept pairs only, in a loop without the cut-off.
+                    for p in &mut scratch[..kept] {
+                        p.dist = p.dist.sqrt();
+                        p.f = kernel.f(p.dist);
+                    }
+                    chunk.pairs.extend_from_slice(&scratch[..kept]);
                     chunk.start.push(chunk.pairs.len() as u32);
                 }
             });
