@@ -206,11 +206,43 @@ pub struct Findings {
 
 /// Every unhealthy particle, in index order (the same for any thread count).
 pub fn check<T: Real, const D: usize>(h: &HealthInput<'_, T, D>) -> Findings {
-    let faults: Vec<(usize, Fault)> = (0..h.pos.len())
+    sweep(h, &[]).0
+}
+
+/// [`check`], and in the same parallel pass the largest |v|^2 and |a|^2 (m^2/s^2, m^2/s^4)
+/// over all particles (the dt limits' inputs; `acc` empty gives 0 for |a|^2). The maxima
+/// include the particles found unhealthy: with any finding they must be taken again after
+/// the exclusions.
+pub fn sweep<T: Real, const D: usize>(
+    h: &HealthInput<'_, T, D>,
+    acc: &[Vector<T, D>],
+) -> (Findings, f64, f64) {
+    type Part = (Vec<(usize, Fault)>, f64, f64);
+    let (faults, vmax2, amax2) = (0..h.pos.len())
         .into_par_iter()
         .with_min_len(1024)
-        .filter_map(|i| fault(h, i).map(|f| (i, f)))
-        .collect();
+        .fold(
+            || (Vec::new(), 0.0, 0.0),
+            |(mut faults, v2, a2): Part, i| {
+                if let Some(f) = fault(h, i) {
+                    faults.push((i, f));
+                }
+                let a = acc.get(i).map_or(0.0, |a| a.norm_squared().to_f64());
+                (faults, v2.max(h.vel[i].norm_squared().to_f64()), a2.max(a))
+            },
+        )
+        .reduce(
+            || (Vec::new(), 0.0, 0.0),
+            // In index order: rayon's reduce joins neighbouring parts left to right.
+            |(mut fa, va, aa), (fb, vb, ab)| {
+                fa.extend(fb);
+                (fa, va.max(vb), aa.max(ab))
+            },
+        );
+    (findings(faults), vmax2, amax2)
+}
+
+fn findings(faults: Vec<(usize, Fault)>) -> Findings {
     let not_finite = faults
         .iter()
         .find(|(_, f)| *f == Fault::NotFinite)

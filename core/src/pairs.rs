@@ -69,6 +69,80 @@ struct Chunk<T: Real, const D: usize> {
     scratch: Vec<Pair<T, D>>,
 }
 
+/// The set a list's neighbours come from.
+struct Set<'a, T: Real, const D: usize> {
+    grid: &'a CellGrid<T, D>,
+    others: &'a [Vector<T, D>],
+    /// `others` is the listed set itself: a particle is not its own neighbour.
+    same_set: bool,
+}
+
+impl<T: Real, const D: usize> Chunk<T, D> {
+    /// Lists the neighbours in `set` of the `c`-th chunk of `xs`.
+    fn fill<K: Kernel<T>>(
+        &mut self,
+        kernel: &K,
+        xs: &[Vector<T, D>],
+        c: usize,
+        set: &Set<'_, T, D>,
+    ) {
+        let chunk = self;
+        let (grid, others, same_set) = (set.grid, set.others, set.same_set);
+        let support2 = grid.support2();
+        let n = xs.len();
+        chunk.start.clear();
+        chunk.pairs.clear();
+        chunk.start.push(0);
+        let first = c * CHUNK;
+        for (a, x) in xs
+            .iter()
+            .enumerate()
+            .take((first + CHUNK).min(n))
+            .skip(first)
+        {
+            // Every candidate is written to the next free slot of `scratch`, and
+            // the slot is kept only when the candidate is inside the support: a
+            // compaction without a branch on the cut-off test, which half the
+            // candidates fail at random (a branch there mispredicted about every
+            // other time).
+            let mut kept = 0usize;
+            let scratch = &mut chunk.scratch;
+            let x = *x;
+            grid.for_each_run(&x, |run, shift| {
+                if scratch.len() < kept + run.len() {
+                    scratch.resize(kept + run.len(), Pair::default());
+                }
+                // Locals, so that the stores below cannot make the compiler reload
+                // them through the closure's references.
+                let slots = &mut scratch[kept..kept + run.len()];
+                let (x, others, support2) = (x, others, support2);
+                let own = if same_set { a as u32 } else { u32::MAX };
+                let mut k = 0usize;
+                for &b in run {
+                    // x - (x_b + shift): the image of b next to x.
+                    let r = x - others[b as usize] - shift;
+                    let r2 = r.norm_squared();
+                    slots[k] = Pair {
+                        r,
+                        dist: r2,
+                        f: T::zero(),
+                        other: b,
+                    };
+                    k += usize::from((r2 < support2) & (b != own));
+                }
+                kept += k;
+            });
+            // The kernel for the kept pairs only, in a loop without the cut-off.
+            for p in &mut scratch[..kept] {
+                p.dist = p.dist.sqrt();
+                p.f = kernel.f(p.dist);
+            }
+            chunk.pairs.extend_from_slice(&scratch[..kept]);
+            chunk.start.push(chunk.pairs.len() as u32);
+        }
+    }
+}
+
 /// The pairs of one particle set (the fluid) with another (the fluid itself, or the walls)
 /// within the kernel support.
 #[derive(Clone, Debug, Default)]
@@ -89,65 +163,56 @@ impl<T: Real, const D: usize> PairList<T, D> {
         others: &[Vector<T, D>],
         same_set: bool,
     ) {
-        let n = xs.len();
-        self.len = n;
-        self.chunks.resize_with(n.div_ceil(CHUNK), Default::default);
-        let support2 = grid.support2();
+        self.resize(xs.len());
+        let set = Set {
+            grid,
+            others,
+            same_set,
+        };
         self.chunks
             .par_iter_mut()
             .enumerate()
-            .for_each(|(c, chunk)| {
-                chunk.start.clear();
-                chunk.pairs.clear();
-                chunk.start.push(0);
-                let first = c * CHUNK;
-                for (a, x) in xs
-                    .iter()
-                    .enumerate()
-                    .take((first + CHUNK).min(n))
-                    .skip(first)
-                {
-                    // Every candidate is written to the next free slot of `scratch`, and
-                    // the slot is kept only when the candidate is inside the support: a
-                    // compaction without a branch on the cut-off test, which half the
-                    // candidates fail at random (a branch there mispredicted about every
-                    // other time).
-                    let mut kept = 0usize;
-                    let scratch = &mut chunk.scratch;
-                    let x = *x;
-                    grid.for_each_run(&x, |run, shift| {
-                        if scratch.len() < kept + run.len() {
-                            scratch.resize(kept + run.len(), Pair::default());
-                        }
-                        // Locals, so that the stores below cannot make the compiler reload
-                        // them through the closure's references.
-                        let slots = &mut scratch[kept..kept + run.len()];
-                        let (x, others, support2) = (x, others, support2);
-                        let own = if same_set { a as u32 } else { u32::MAX };
-                        let mut k = 0usize;
-                        for &b in run {
-                            // x - (x_b + shift): the image of b next to x.
-                            let r = x - others[b as usize] - shift;
-                            let r2 = r.norm_squared();
-                            slots[k] = Pair {
-                                r,
-                                dist: r2,
-                                f: T::zero(),
-                                other: b,
-                            };
-                            k += usize::from((r2 < support2) & (b != own));
-                        }
-                        kept += k;
-                    });
-                    // The kernel for the kept pairs only, in a loop without the cut-off.
-                    for p in &mut scratch[..kept] {
-                        p.dist = p.dist.sqrt();
-                        p.f = kernel.f(p.dist);
-                    }
-                    chunk.pairs.extend_from_slice(&scratch[..kept]);
-                    chunk.start.push(chunk.pairs.len() as u32);
-                }
+            .for_each(|(c, chunk)| chunk.fill(kernel, xs, c, &set));
+    }
+
+    /// Builds `self` as [`PairList::build`] with `same` (the set of `xs` itself) and
+    /// `other` with the set `other_xs` in one parallel pass: one task fills both lists'
+    /// chunks for the same particles, which saves a fork and join per step.
+    #[allow(clippy::too_many_arguments)]
+    pub fn build_two<K: Kernel<T>>(
+        &mut self,
+        other: &mut PairList<T, D>,
+        kernel: &K,
+        xs: &[Vector<T, D>],
+        grid: &CellGrid<T, D>,
+        other_grid: &CellGrid<T, D>,
+        other_xs: &[Vector<T, D>],
+    ) {
+        self.resize(xs.len());
+        other.resize(xs.len());
+        let same = Set {
+            grid,
+            others: xs,
+            same_set: true,
+        };
+        let set = Set {
+            grid: other_grid,
+            others: other_xs,
+            same_set: false,
+        };
+        self.chunks
+            .par_iter_mut()
+            .zip(other.chunks.par_iter_mut())
+            .enumerate()
+            .for_each(|(c, (a, b))| {
+                a.fill(kernel, xs, c, &same);
+                b.fill(kernel, xs, c, &set);
             });
+    }
+
+    fn resize(&mut self, n: usize) {
+        self.len = n;
+        self.chunks.resize_with(n.div_ceil(CHUNK), Default::default);
     }
 
     /// The pairs of particle `a`.
@@ -244,6 +309,29 @@ mod tests {
             grid.for_each_neighbour(&xs[9], &xs, |b, _, _| n += usize::from(b != 9));
             n
         });
+        // Both lists in one pass are the two lists built one after the other.
+        let walls: Vec<Vector<T, D>> = xs
+            .iter()
+            .step_by(3)
+            .map(|x| x.map(|c| c * T::of(0.9)))
+            .collect();
+        let mut wall_grid = CellGrid::<T, D>::new(&[0.0; D], &[0.3; D], &[true; D], support);
+        wall_grid.rebuild(&walls);
+        let (mut inner, mut contact) = (PairList::default(), PairList::default());
+        inner.build_two(&mut contact, &kernel, &xs, &grid, &wall_grid, &walls);
+        list.build(&kernel, &xs, &grid, &xs, true);
+        let mut alone = PairList::default();
+        alone.build(&kernel, &xs, &wall_grid, &walls, false);
+        assert!(contact.pairs() > 0);
+        for a in 0..xs.len() {
+            for (two, one) in [(&inner, &list), (&contact, &alone)] {
+                let (p, q) = (two.of(a), one.of(a));
+                assert_eq!(p.len(), q.len());
+                for (p, q) in p.iter().zip(q) {
+                    assert_eq!((p.b(), p.r, p.dist, p.f), (q.b(), q.r, q.dist, q.f));
+                }
+            }
+        }
     }
 
     #[test]

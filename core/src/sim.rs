@@ -197,6 +197,43 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             });
     }
 
+    /// After the continuity pass: rho += drho dt, then pressures and volumes as in
+    /// [`Simulation::update_pressure`], and with shifting the surface flags of the pass, in
+    /// one parallel loop (one fork and join instead of three).
+    fn advance_density(&mut self, dt: T) {
+        let eos = self.params.eos;
+        let rho0 = &self.params.rho0;
+        let shifting = self.plan.shifting;
+        let FluidParticles {
+            rho,
+            drho,
+            pres,
+            vol,
+            mass,
+            material,
+            surface,
+            shift,
+            ..
+        } = &mut self.fluid;
+        pres.par_iter_mut()
+            .zip(vol.par_iter_mut())
+            .zip(rho.par_iter_mut())
+            .zip(surface.par_iter_mut())
+            .zip(drho.par_iter())
+            .zip(mass.par_iter())
+            .zip(material.par_iter())
+            .zip(shift.par_iter())
+            .with_min_len(1024)
+            .for_each(|(((((((p, v), r), f), &d), &m), &mat), sh)| {
+                *r += d * dt;
+                *p = eos.pressure(*r, rho0[mat as usize]);
+                *v = m / *r;
+                if shifting {
+                    *f = sh.surface;
+                }
+            });
+    }
+
     fn with_kernel<R>(&mut self, f: impl FnOnce(&mut Self, &dyn KernelDispatch<T, D>) -> R) -> R {
         let resolution = self.params.resolution;
         resolution.with_kernel(WithDispatch(self, f, PhantomData))
@@ -258,14 +295,23 @@ impl<T: Real, const D: usize> Simulation<T, D> {
 
     /// The three dt limits for the current velocities and accelerations.
     pub fn dt_limits(&self) -> DtCandidates {
-        let (vmax2, amax2) = self
-            .fluid
+        let (vmax2, amax2) = self.speed_maxima();
+        self.limits_from(vmax2, amax2)
+    }
+
+    /// The largest |v|^2 and |a|^2 of the fluid particles.
+    fn speed_maxima(&self) -> (f64, f64) {
+        self.fluid
             .vel
             .par_iter()
             .zip(self.fluid.acc.par_iter())
             .with_min_len(1024)
             .map(|(v, a)| (v.norm_squared().to_f64(), a.norm_squared().to_f64()))
-            .reduce(|| (0.0, 0.0), |x, y| (x.0.max(y.0), x.1.max(y.1)));
+            .reduce(|| (0.0, 0.0), |x, y| (x.0.max(y.0), x.1.max(y.1)))
+    }
+
+    /// The dt limits for fluid maxima |v|^2 = `vmax2` and |a|^2 = `amax2`.
+    fn limits_from(&self, vmax2: f64, amax2: f64) -> DtCandidates {
         let h = self.params.resolution.h();
         let c0 = self.params.eos.c0.to_f64();
         let [ccfl, cf, cv] = self.params.dt_coef;
@@ -349,14 +395,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
 
         // Density, pressure, walls, accelerations.
         self.continuity();
-        {
-            let FluidParticles { rho, drho, .. } = &mut self.fluid;
-            rho.par_iter_mut()
-                .zip(drho.par_iter())
-                .with_min_len(1024)
-                .for_each(|(r, d)| *r += *d * dt);
-        }
-        self.update_pressure();
+        self.advance_density(dt);
         self.forces();
         if !self.bodies.is_empty() {
             self.with_kernel(|s, k| k.body_forces(s, t_new));
@@ -382,15 +421,16 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         self.time += dt_f;
         self.steps += 1;
         self.dt_stats.record(dt_f, limit);
-        self.health(dt_f, limit)?;
-        self.next_dt = self.dt_limits().choose();
+        let (vmax2, amax2) = self.health(dt_f, limit)?;
+        self.next_dt = self.limits_from(vmax2, amax2).choose();
         Ok(dt_f)
     }
 
     /// The health check at the end of a step: a NaN or infinite value stops the run; particles
     /// outside the domain or the density band are excluded (`exclusion`), and the run stops
-    /// once their mass passes the limit or no fluid is left.
-    fn health(&mut self, dt: f64, limit: DtLimit) -> Result<(), Box<HealthError>> {
+    /// once their mass passes the limit or no fluid is left. Returns the largest |v|^2 and
+    /// |a|^2 of the particles left (found in the same pass when none was excluded).
+    fn health(&mut self, dt: f64, limit: DtLimit) -> Result<(f64, f64), Box<HealthError>> {
         let input = HealthInput {
             pos: &self.fluid.pos,
             vel: &self.fluid.vel,
@@ -401,7 +441,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             max: self.params.domain_max,
             band: self.params.density_band,
         };
-        let found = health::check(&input);
+        let (found, mut vmax2, mut amax2) = health::sweep(&input, &self.fluid.acc);
         let state = |f: &FluidParticles<T, D>, i: usize| {
             (
                 f.pos[i].iter().map(|c| c.to_f64()).collect::<Vec<_>>(),
@@ -452,6 +492,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             self.fluid.remove(&indices);
             // The gauges of this step and the next step's sums must not see them.
             self.fluid_grid.rebuild(&self.fluid.pos);
+            (vmax2, amax2) = self.speed_maxima();
         }
         if self.exclusions.over_limit() || self.fluid.is_empty() {
             let e = &self.exclusions;
@@ -468,7 +509,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             };
             return Err(stop(fault, particle, (position, velocity)));
         }
-        Ok(())
+        Ok((vmax2, amax2))
     }
 
     /// The continuity pass (and with shifting the shifts) at the current pair lists.
@@ -493,14 +534,6 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             p.dummy_walls() => [false, true],
             p.shifting => [false, true]
         ](&consts, inner, contact, out, sh));
-        if self.plan.shifting {
-            self.fluid
-                .surface
-                .par_iter_mut()
-                .zip(shift.par_iter())
-                .with_min_len(1024)
-                .for_each(|(f, sh)| *f = sh.surface);
-        }
         self.fluid.drho = drho;
         self.fluid.shift = shift;
     }
@@ -626,10 +659,14 @@ where
 impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K> {
     /// The pair lists at the current positions; the grids must be sorted at them.
     fn find_pairs(&self, s: &mut Simulation<T, D>) {
-        let pos = &s.fluid.pos;
-        s.inner_pairs.build(&self.0, pos, &s.fluid_grid, pos, true);
-        s.contact_pairs
-            .build(&self.0, pos, &s.wall_grid, &s.walls.pos, false);
+        s.inner_pairs.build_two(
+            &mut s.contact_pairs,
+            &self.0,
+            &s.fluid.pos,
+            &s.fluid_grid,
+            &s.wall_grid,
+            &s.walls.pos,
+        );
     }
 
     fn least_fill(&self, s: &Simulation<T, D>) -> f64 {
