@@ -4,6 +4,7 @@ use crate::Precision;
 use crate::progress::Reporter;
 use crate::solve::{TypedJob, report_outcome, solve, with_types};
 use slidewave_core::runner::RunOptions;
+use slidewave_core::scene::WallHeight;
 use slidewave_core::{Real, Scene, build};
 use slidewave_dsl::{CompileOptions, Scenario, compile};
 use std::io::IsTerminal;
@@ -204,6 +205,25 @@ fn summary<T: Real, const D: usize>(scene: &Scene) -> Result<String, String> {
         "total",
         sim.particle_count()
     );
+    let dim = scene.dimension;
+    if scene.domain_walls.iter().any(|w| w.axis < dim - 1) {
+        let top = scene.domain.max[dim - 1];
+        s += &format!(
+            "side walls: up to {:.4} m{} (domain top {} m; `set wall_height top` or a height changes it)\n",
+            sim.params.side_wall_top,
+            if sim.params.side_wall_top < top + scene.resolution().wall_depth() {
+                match scene.numerics.wall_height {
+                    WallHeight::At(_) => ", as set",
+                    _ => {
+                        ", as high as the fluid can reach: its top plus its height above its lowest point, plus the wall depth"
+                    }
+                }
+            } else {
+                ", the domain top and the wall depth past it"
+            },
+            top
+        );
+    }
     s += &format!(
         "sound speed c0 = {:.3} m/s ({} x {:.3} m/s), first dt {:.3e} s ({:?} limit), about {:.0} steps\n",
         sim.params.eos.c0.to_f64(),

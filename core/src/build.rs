@@ -4,7 +4,7 @@
 use crate::bodies::Body;
 use crate::eos::{Tait, hydrostatic_density};
 use crate::exclusion::Exclusions;
-use crate::geometry::{place_fluid, place_walls, wall_distance};
+use crate::geometry::{FluidSeed, place_fluid, place_walls, wall_distance};
 use crate::grid::CellGrid;
 use crate::pairs::PairList;
 use crate::particles::{FluidParticles, WallParticles};
@@ -13,7 +13,7 @@ use crate::physics::shifting::{MAX_SHIFT, Shift};
 use crate::physics::strain_rate::BinghamParams;
 use crate::plan::{ModelPlan, StepLimits};
 use crate::real::{Real, Vector, vector_from};
-use crate::scene::{Scene, SceneError, Wall, WallModel};
+use crate::scene::{Scene, SceneError, Wall, WallHeight, WallModel};
 use crate::sim::{Params, Simulation};
 use crate::timestep::{DtLimit, DtStats};
 use nalgebra::Vector3;
@@ -48,6 +48,16 @@ pub enum BuildError {
         /// Limit.
         limit: u64,
     },
+    /// `set wall_height` puts the side walls' top below the fluid's.
+    #[error(
+        "the side walls would end at {wall} m, below the fluid's top at {fluid} m: the water would pour over them; set wall_height above {fluid} m, or `set wall_height reach`"
+    )]
+    WallsBelowFluid {
+        /// Where the walls would end (m).
+        wall: f64,
+        /// The fluid's initial top (m).
+        fluid: f64,
+    },
     /// A rigid body's shape holds no lattice point.
     #[error(
         "rigid body {0} holds no particle at this spacing: make it larger than a spacing or use a finer spacing"
@@ -56,6 +66,45 @@ pub enum BuildError {
     /// More materials than the particle store can index.
     #[error("{0} fluid materials; at most 65535 are supported")]
     TooManyMaterials(usize),
+}
+
+/// Height (m) at which the domain's side walls stop: [`WallHeight`]. `Reach` falls back to
+/// `Top` for a closed tank (a `top` wall), and when gravity does not point straight down
+/// (the estimate assumes a flow driven by its own weight).
+fn side_wall_top<const D: usize>(scene: &Scene, seeds: &[FluidSeed<D>]) -> Result<f64, BuildError> {
+    let depth = scene.resolution().wall_depth();
+    let full = scene.domain.max[D - 1] + depth;
+    let lid = scene
+        .domain_walls
+        .iter()
+        .any(|w| w.axis == D - 1 && w.upper);
+    let g = &scene.gravity;
+    let straight_down = g[D - 1] < 0.0 && g[..D - 1].iter().all(|c| *c == 0.0);
+    let z_low = seeds
+        .iter()
+        .map(|s| s.pos[D - 1])
+        .fold(f64::INFINITY, f64::min)
+        - 0.5 * scene.spacing;
+    let z_top = seeds
+        .iter()
+        .map(|s| s.surface)
+        .chain(
+            scene
+                .bodies
+                .iter()
+                .map(|b| b.shape.bounds(&scene.domain).max[D - 1]),
+        )
+        .fold(f64::NEG_INFINITY, f64::max);
+    match scene.numerics.wall_height {
+        WallHeight::Top => Ok(full),
+        WallHeight::At(z) if z < z_top => Err(BuildError::WallsBelowFluid {
+            wall: z,
+            fluid: z_top,
+        }),
+        WallHeight::At(z) => Ok(z.min(full)),
+        WallHeight::Reach if lid || !straight_down => Ok(full),
+        WallHeight::Reach => Ok((2.0 * z_top - z_low + depth).min(full)),
+    }
 }
 
 /// Builds a runnable simulation from a scene. See the module documentation.
@@ -74,7 +123,8 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
     if seeds.is_empty() {
         return Err(BuildError::NoFluidParticles);
     }
-    let mut wall_pos = place_walls::<D>(scene);
+    let side_wall_top = side_wall_top::<D>(scene, &seeds)?;
+    let mut wall_pos = place_walls::<D>(scene, side_wall_top);
     let up = Vector3::from_fn(|d, _| if d == D - 1 { 1.0 } else { 0.0 });
     let resolution = scene.resolution();
     let depth = resolution.wall_depth();
@@ -258,6 +308,7 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
         density_band: n.density_band,
         reorder_every: n.reorder_every,
         max_speed,
+        side_wall_top,
         wall_rho0: T::of(wall_rho0),
         shift_coef_h: T::of(n.shifting_coef * h),
         max_shift: T::of(MAX_SHIFT * dp),
@@ -367,6 +418,103 @@ mod tests {
     use crate::scene::{
         Aabb, DomainWall, FluidMaterial, FluidRegion, Numerics, OutputSettings, RegionShape,
     };
+
+    /// A column `column` high in the corner of an open tank `top` high, walls on every side
+    /// but the top, in `dim` dimensions.
+    fn open_tank(dim: usize, top: f64, column: f64, wall_height: WallHeight) -> Scene {
+        let mut hi = vec![0.6; dim];
+        hi[dim - 1] = top;
+        let mut col = vec![0.2; dim];
+        col[dim - 1] = column;
+        let mut gravity = vec![0.0; dim];
+        gravity[dim - 1] = -9.81;
+        let domain_walls = (0..dim)
+            .flat_map(|axis| {
+                [false, true]
+                    .into_iter()
+                    .filter(move |&upper| !(axis == dim - 1 && upper))
+                    .map(move |upper| DomainWall { axis, upper })
+            })
+            .collect();
+        Scene {
+            name: "tank".into(),
+            dimension: dim,
+            spacing: 0.05,
+            duration: 0.1,
+            gravity,
+            domain: Aabb::new(&vec![0.0; dim], &hi),
+            periodic: vec![false; dim],
+            pressure_gradient: Vec::new(),
+            fluids: vec![FluidMaterial {
+                name: "water".into(),
+                density: 1000.0,
+                viscosity: 1e-3,
+                bingham: None,
+            }],
+            regions: vec![FluidRegion {
+                material: 0,
+                shape: RegionShape::Box(Aabb::new(&vec![0.0; dim], &col)),
+            }],
+            domain_walls,
+            walls: Vec::new(),
+            bodies: Vec::new(),
+            numerics: Numerics {
+                wall_height,
+                ..Numerics::default()
+            },
+            output: OutputSettings::default(),
+        }
+    }
+
+    fn highest_side_wall<const D: usize>(scene: &Scene) -> (f64, usize) {
+        let sim = build::<f64, D>(scene).expect("builds");
+        let (lo, hi) = (&scene.domain.min, &scene.domain.max);
+        let side = |p: &Vector<f64, D>| (0..D - 1).any(|d| p[d] < lo[d] || p[d] > hi[d]);
+        let top = sim
+            .walls
+            .pos
+            .iter()
+            .filter(|p| side(p))
+            .map(|p| p[D - 1])
+            .fold(f64::NEG_INFINITY, f64::max);
+        (top, sim.walls.len())
+    }
+
+    /// The side walls stop at twice the column's height plus the wall depth, or at the
+    /// domain top when asked, or at a given height; a height below the water is refused.
+    fn side_walls_stop_where_the_fluid_can_reach<const D: usize>() {
+        let (top, column) = (3.0, 0.5);
+        let depth = open_tank(D, top, column, WallHeight::Reach)
+            .resolution()
+            .wall_depth();
+        let (reach, n_reach) =
+            highest_side_wall::<D>(&open_tank(D, top, column, WallHeight::Reach));
+        let (full, n_full) = highest_side_wall::<D>(&open_tank(D, top, column, WallHeight::Top));
+        let (set, _) = highest_side_wall::<D>(&open_tank(D, top, column, WallHeight::At(1.5)));
+        // Lattice points sit at half spacings: the highest is within a spacing of the bound.
+        let dp = 0.05;
+        assert!(
+            reach <= 2.0 * column + depth && reach > 2.0 * column + depth - dp,
+            "{reach}"
+        );
+        assert!(full <= top + depth && full > top + depth - dp, "{full}");
+        assert!(set <= 1.5 && set > 1.5 - dp, "{set}");
+        assert!(n_reach < n_full, "{n_reach} >= {n_full}");
+        // The estimate never goes past the domain's walls.
+        let (low, _) = highest_side_wall::<D>(&open_tank(D, 0.8, column, WallHeight::Reach));
+        assert!(low <= 0.8 + depth && low > 0.8 + depth - dp, "{low}");
+        let below = open_tank(D, top, column, WallHeight::At(0.3));
+        assert!(matches!(
+            build::<f64, D>(&below),
+            Err(BuildError::WallsBelowFluid { .. })
+        ));
+    }
+
+    #[test]
+    fn side_walls_stop_where_the_fluid_can_reach_2d_and_3d() {
+        side_walls_stop_where_the_fluid_can_reach::<2>();
+        side_walls_stop_where_the_fluid_can_reach::<3>();
+    }
 
     /// Every layer of a domain wall, the outer ones too, takes the normal of the face the
     /// water sees; a corner particle takes one of the two.

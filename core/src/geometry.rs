@@ -163,16 +163,29 @@ pub fn place_fluid<const D: usize>(scene: &Scene) -> Vec<FluidSeed<D>> {
 }
 
 /// Places wall particles: the lattice points inside each solid (box, polyline bed, height
-/// field) within `layers` spacings of its surface, each lattice point once.
-pub fn place_walls<const D: usize>(scene: &Scene) -> Vec<Vector<f64, D>> {
+/// field) within `layers` spacings of its surface, each lattice point once. The domain's
+/// side walls (on the horizontal axes) stop at height `side_top` (m).
+pub fn place_walls<const D: usize>(scene: &Scene, side_top: f64) -> Vec<Vector<f64, D>> {
     let dp = scene.spacing;
     let layers = scene.resolution().wall_layers();
     let depth = layers as f64 * dp;
     let mut taken: HashSet<[i64; D]> = HashSet::new();
     let mut out = Vec::new();
-    for wall in &scene.solid_walls() {
+    // `solid_walls` lists the domain walls first, in this order.
+    let side: Vec<bool> = scene
+        .domain_walls
+        .iter()
+        .filter(|w| w.axis < D)
+        .map(|w| w.axis != D - 1)
+        .collect();
+    for (k, wall) in scene.solid_walls().iter().enumerate() {
         match wall {
             Wall::Box(b) => {
+                let top = if side.get(k).copied().unwrap_or(false) {
+                    side_top
+                } else {
+                    f64::INFINITY
+                };
                 // Only the shell near the domain matters: clip the enumeration to the domain
                 // grown by the wall depth.
                 // A periodic axis is clipped to exactly one period.
@@ -184,6 +197,9 @@ pub fn place_walls<const D: usize>(scene: &Scene) -> Vec<Vector<f64, D>> {
                     .map(|d| b.max[d].min(scene.domain.max[d] + grow(d)))
                     .collect();
                 for_lattice_in::<D>(&min, &max, dp, |idx| {
+                    if point_of(idx, dp)[D - 1] > top {
+                        return;
+                    }
                     let p = point_of(idx, dp);
                     let sd = box_distance(b, &p);
                     let in_period =
@@ -315,7 +331,7 @@ mod tests {
         let s = tank_scene();
         let f = place_fluid::<2>(&s);
         assert_eq!(f.len(), 20 * 10);
-        let w = place_walls::<2>(&s);
+        let w = place_walls::<2>(&s, f64::INFINITY);
         // Three layers (ceil(2 x 1.5)). Left: 3 columns x 24 rows (y = -0.35 .. 1.95) plus 3
         // points under its top face (x = -0.35); bottom: 28 x 3 less the 9 points the left wall
         // took; right: 72 + 3 less 9 likewise.
@@ -342,7 +358,7 @@ mod tests {
             f.iter()
                 .all(|p| polyline_distance(&bed, p.pos[0], p.pos[1]) >= 0.0)
         );
-        let w = place_walls::<2>(&s);
+        let w = place_walls::<2>(&s, f64::INFINITY);
         assert!(w.len() > 210);
     }
 }

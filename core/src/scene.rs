@@ -145,6 +145,27 @@ pub enum ViscousSolver {
     Implicit,
 }
 
+/// How high the particles of the domain's side walls (the walls on the horizontal axes)
+/// reach. Wall particles no fluid comes near cost a share of every step (in the 3D dam break
+/// at 0.02 m they outnumber the fluid two to one), so by default they stop at the highest
+/// point the fluid can be expected to reach.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+pub enum WallHeight {
+    /// Up to z_top + (z_top - z_low) + the wall depth, where z_top is the top of the fluid
+    /// (and of the rigid bodies) at the start and z_low the lowest fluid point: a dam-break
+    /// front runs at Ritter's 2 sqrt(g H) and runs up a wall to 2 H, the most a flow released
+    /// from rest at height H reaches there; the wall depth completes the kernel of a particle
+    /// at that height. Never above where `Top` ends. The default. A particle that still
+    /// passes over a wall's top leaves the domain and is excluded (and listed), so a scene
+    /// that beats the estimate shows it in `excluded.csv`.
+    #[default]
+    Reach,
+    /// Up to the domain top and the wall depth past it.
+    Top,
+    /// Up to this height (m), and never above where `Top` ends.
+    At(f64),
+}
+
 /// Whether particle shifting (`physics::shifting`) runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum Shifting {
@@ -217,6 +238,9 @@ pub struct Numerics {
     /// Shifting coefficient A of delta r = -A h |v| dt grad C (default 2).
     #[serde(default = "default_shifting_coef")]
     pub shifting_coef: f64,
+    /// How high the side walls' particles reach (default: as high as the fluid can reach).
+    #[serde(default)]
+    pub wall_height: WallHeight,
     /// Reorder particles by cell every so many steps, for memory locality (default 25).
     pub reorder_every: u64,
     /// Largest number of particles the build accepts (default 20 million).
@@ -259,6 +283,7 @@ impl Default for Numerics {
             pressure_scheme: PressureScheme::Classic,
             shifting: Shifting::Auto,
             shifting_coef: DEFAULT_SHIFTING_COEF,
+            wall_height: WallHeight::Reach,
             reorder_every: 25,
             max_particles: 20_000_000,
         }

@@ -48,6 +48,8 @@ pub struct Params<T: Real, const D: usize> {
     pub rho0: Vec<T>,
     /// Material names, in the scene's order.
     pub material_names: Vec<String>,
+    /// Where the domain's side walls stop (m; `scene::WallHeight`).
+    pub side_wall_top: f64,
     /// Bingham constants per material (None: Newtonian).
     pub bingham: Vec<Option<BinghamParams<T>>>,
     /// rho0 / c0^2 per material.

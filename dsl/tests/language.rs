@@ -605,6 +605,29 @@ fn excluded_mass_shifting_and_scheme_settings() {
 }
 
 #[test]
+fn wall_height_settings() {
+    use slidewave_core::scene::WallHeight;
+    let w = "water level 1 m\n";
+    let height = |extra: &str| ok(&format!("{BASE}{w}{extra}")).scene.numerics.wall_height;
+    assert_eq!(height(""), WallHeight::Reach);
+    assert_eq!(height("set wall_height top\n"), WallHeight::Top);
+    assert_eq!(height("set wall_height reach\n"), WallHeight::Reach);
+    assert_eq!(height("set wall_height 120 cm\n"), WallHeight::At(1.2));
+    error_at(
+        &format!("{BASE}{w}set wall_height riemann\n"),
+        7,
+        17,
+        "reach, top or a height",
+    );
+    error_at(
+        &format!("{BASE}{w}set wall_height 2\n"),
+        7,
+        17,
+        "needs a length",
+    );
+}
+
+#[test]
 fn the_shape_hint_lists_every_shape() {
     let e = fails(&format!(
         "{BASE}water level 1 m\nregion water hexagon (0, 0)\n"

@@ -6,7 +6,9 @@ use crate::Rule;
 use crate::error::Result;
 use crate::units::{self, NONE, describe};
 use pest::iterators::Pair;
-use slidewave_core::scene::{Numerics, PressureScheme, Shifting, ViscousSolver, WallModel};
+use slidewave_core::scene::{
+    Numerics, PressureScheme, Shifting, ViscousSolver, WallHeight, WallModel,
+};
 use std::ops::Range;
 
 pub(super) fn set(
@@ -79,10 +81,23 @@ pub(super) fn set(
                 format!("`shifting` is on, off or auto, not `{word}`"),
                 "set shifting on (or off, auto)",
             ),
+            ("wall_height", "reach") => {
+                n.wall_height = WallHeight::Reach;
+                Ok(())
+            }
+            ("wall_height", "top") => {
+                n.wall_height = WallHeight::Top;
+                Ok(())
+            }
+            ("wall_height", _) => cx.err(
+                vsp,
+                format!("`wall_height` is reach, top or a height, not `{word}`"),
+                "set wall_height top (walls up to the domain top), or reach, or e.g. 1.2 m",
+            ),
             _ => cx.err(
                 vsp,
                 format!("`{}` takes a number", key.0),
-                "only wall_model (repulsive, dummy), viscosity (auto, explicit, implicit), shifting (auto, on, off) and scheme (classic, riemann) take a word",
+                "only wall_model (repulsive, dummy), viscosity (auto, explicit, implicit), shifting (auto, on, off), scheme (classic, riemann) and wall_height (reach, top, or a height) take a word",
             ),
         };
     }
@@ -173,6 +188,15 @@ pub(super) fn set(
             }
             n.max_excluded = v;
         }
+        "wall_height" => {
+            // Any finite height: one below the fluid's top is refused by the builder's
+            // placement check, which knows where the fluid is.
+            let v = cx.expect(val, units::LENGTH, "wall_height", "set wall_height 1.2 m")?;
+            if !v.is_finite() {
+                return cx.err(vsp, "wall_height must be finite", "set wall_height 1.2 m");
+            }
+            n.wall_height = WallHeight::At(v);
+        }
         "max_speed" => {
             n.max_speed =
                 Some(cx.positive(val, units::SPEED, "max_speed", "set max_speed 3 m/s")?)
@@ -193,7 +217,7 @@ pub(super) fn set(
             n.wall_repulsion = Some(q.value);
         }
         other => {
-            return cx.err(key.1, format!("unknown setting `{other}`"), "settings: cfl, force_coef, viscous_coef, sound_speed_factor, delta, artificial_viscosity, max_speed, max_excluded, shifting, shifting_coef, scheme, wall_repulsion, wall_model, viscosity");
+            return cx.err(key.1, format!("unknown setting `{other}`"), "settings: cfl, force_coef, viscous_coef, sound_speed_factor, delta, artificial_viscosity, max_speed, max_excluded, shifting, shifting_coef, scheme, wall_repulsion, wall_model, wall_height, viscosity");
         }
     }
     Ok(())
