@@ -100,11 +100,10 @@ impl<T: Real, const D: usize> Chunk<T, D> {
             .take((first + CHUNK).min(n))
             .skip(first)
         {
-            // Every candidate is written to the next free slot of `scratch`, and
-            // the slot is kept only when the candidate is inside the support: a
-            // compaction without a branch on the cut-off test, which half the
-            // candidates fail at random (a branch there mispredicted about every
-            // other time).
+            // Every candidate is written to the next free slot of `scratch`, and the
+            // slot is kept only when the candidate is inside the support: a compaction
+            // with no branch on the cut-off test, which about half the candidates fail
+            // in no order a branch predictor could learn.
             let mut kept = 0usize;
             let scratch = &mut chunk.scratch;
             let x = *x;
@@ -175,9 +174,10 @@ impl<T: Real, const D: usize> PairList<T, D> {
             .for_each(|(c, chunk)| chunk.fill(kernel, xs, c, &set));
     }
 
-    /// Builds `self` as [`PairList::build`] with `same` (the set of `xs` itself) and
-    /// `other` with the set `other_xs` in one parallel pass: one task fills both lists'
-    /// chunks for the same particles, which saves a fork and join per step.
+    /// Builds `self` as `build(kernel, xs, grid, xs, true)` (the neighbours of `xs` among
+    /// themselves) and `other` as `build(kernel, xs, other_grid, other_xs, false)` in one
+    /// parallel pass: one task fills both lists' chunks of the same particles, which saves
+    /// a fork and join per step.
     #[allow(clippy::too_many_arguments)]
     pub fn build_two<K: Kernel<T>>(
         &mut self,
@@ -238,12 +238,12 @@ impl<T: Real, const D: usize> PairList<T, D> {
         self.chunks.iter().map(|c| c.pairs.len()).sum()
     }
 
-    /// Bytes the list holds (its buffers' capacities).
+    /// Bytes the list holds (its buffers' capacities, the build's scratch included).
     pub fn bytes(&self) -> usize {
         self.chunks
             .iter()
             .map(|c| {
-                c.pairs.capacity() * std::mem::size_of::<Pair<T, D>>()
+                (c.pairs.capacity() + c.scratch.capacity()) * std::mem::size_of::<Pair<T, D>>()
                     + c.start.capacity() * std::mem::size_of::<u32>()
             })
             .sum()
