@@ -145,6 +145,12 @@ fn three_d_shapes_and_bathymetry_file() {
     let missing = compile(&src.replace("bed.asc", "nope.asc"), &opts).expect_err("missing file");
     assert_eq!((missing.line, missing.column), (5, 17));
     assert!(missing.message.contains("cannot read"));
+    // A pressure gauge under the 3D bed (0.2 m high at x = 1) is refused, one on it passes.
+    let buried = format!("{src}gauge pressure at (1, 1, 0.05)\n");
+    let e = compile(&buried, &opts).expect_err("gauge under the bed");
+    assert_eq!((e.line, e.column), (11, 1));
+    assert!(e.message.contains("inside a solid"), "{}", e.message);
+    assert!(compile(&format!("{src}gauge pressure at (1, 1, 0.2)\n"), &opts).is_ok());
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -625,6 +631,23 @@ fn wall_height_settings() {
         17,
         "needs a length",
     );
+}
+
+/// A pressure gauge buried in the bed is refused at its statement; one on the bed's
+/// surface (a bottom sensor) or in the water passes.
+#[test]
+fn a_pressure_gauge_inside_the_bed_is_refused() {
+    let w = "water level 1 m\nbathymetry polyline (0, 2) (2, 0) (4, 0)\n";
+    error_at(
+        &format!("{BASE}{w}gauge pressure at (0.5, 0.5)\n"),
+        8,
+        1,
+        "0.7071 m inside a solid",
+    );
+    let s = ok(&format!(
+        "{BASE}{w}gauge pressure at (3, 0)\ngauge pressure at (1, 1.005)\ngauge pressure at (3, 0.5)\n"
+    ));
+    assert_eq!(s.scene.output.gauges.len(), 3);
 }
 
 #[test]

@@ -6,7 +6,9 @@ use super::{Ctx, Frame, Kids, Statements, span};
 use crate::Rule;
 use crate::error::{Result, ScenarioError};
 use crate::units::{self, NONE};
-use slidewave_core::scene::{FluidMaterial, Gauge, Profile};
+use slidewave_core::geometry::wall_distance;
+use slidewave_core::real::Vector;
+use slidewave_core::scene::{FluidMaterial, Gauge, Profile, Wall};
 use std::ops::Range;
 
 /// The surface and pressure gauges, in the order written, with each one's statement span.
@@ -76,6 +78,39 @@ pub(super) fn gauges(
         });
     }
     Ok((out, spans))
+}
+
+/// Refuses a pressure gauge more than half a spacing inside a solid (the bed or a wall of
+/// the scene): no fluid particle comes within its reach, and it would write empty values
+/// for the whole run. A gauge on the solid's surface, as a bottom pressure sensor is, passes.
+pub(super) fn outside_solids(
+    cx: &Ctx,
+    gauges: &[Gauge],
+    spans: &[Range<usize>],
+    walls: &[Wall],
+    dp: f64,
+) -> Result<()> {
+    let depth_in = |p: &[f64]| -> f64 {
+        let d = |w: &Wall| match p.len() {
+            2 => wall_distance(w, &Vector::<f64, 2>::from_column_slice(p)),
+            _ => wall_distance(w, &Vector::<f64, 3>::from_column_slice(p)),
+        };
+        -walls.iter().map(d).fold(f64::INFINITY, f64::min)
+    };
+    for (g, sp) in gauges.iter().zip(spans) {
+        let Gauge::Pressure(p) = g else { continue };
+        let depth = depth_in(p);
+        if depth > 0.5 * dp {
+            return cx.err(
+                sp.clone(),
+                format!(
+                    "this pressure gauge is {depth:.4} m inside a solid (the bed or a wall): no fluid reaches it"
+                ),
+                "move it into the water, or onto the solid's surface (within half a spacing)",
+            );
+        }
+    }
+    Ok(())
 }
 
 /// The profiles, in the order written, with each one's statement span.

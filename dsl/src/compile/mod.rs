@@ -265,6 +265,7 @@ pub fn compile(src: &str, file: Pair<Rule>, opts: &CompileOptions) -> Result<Sce
     // Track gauges first, then the others, in the order written.
     output.gauges = regions::tracks(cx, &st, &bodies)?;
     let (gauges, gauge_spans) = gauges::gauges(cx, &st, &frame)?;
+    gauges::outside_solids(cx, &gauges, &gauge_spans, &walls, frame.dp)?;
     output.gauges.extend(gauges);
     let (profiles, profile_spans) = gauges::profiles(cx, &st, &frame, &fluids)?;
     output.profiles = profiles;
