@@ -10,6 +10,7 @@
 //! particles in a cell by index), so sums are identical for any number of threads.
 
 use crate::real::{Real, Vector};
+use rayon::prelude::*;
 
 /// Cells visited on each side of a point's cell along each axis (cells are half the support).
 const REACH: usize = 2;
@@ -104,9 +105,16 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
     /// Counting sort of `positions` by cell.
     pub fn rebuild(&mut self, positions: &[Vector<T, D>]) {
         let n = positions.len();
+        // The cell of every particle in parallel; the counting sort below is serial, and
+        // its order (stable within a cell) is what makes the sums thread-independent.
         let mut cell_of = std::mem::take(&mut self.cell_of);
         cell_of.clear();
-        cell_of.extend(positions.iter().map(|x| self.cell_index(x) as u32));
+        cell_of.par_extend(
+            positions
+                .par_iter()
+                .with_min_len(1024)
+                .map(|x| self.cell_index(x) as u32),
+        );
         self.cell_of = cell_of;
         self.cell_start.iter_mut().for_each(|c| *c = 0);
         for &c in &self.cell_of {

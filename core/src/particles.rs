@@ -2,6 +2,7 @@
 
 use crate::physics::shifting::Shift;
 use crate::real::{Real, Vector};
+use rayon::prelude::*;
 
 /// Applies a generic function to every per-particle array of a [`FluidParticles`]: the one
 /// list of its fields, so that reordering and removal cannot forget one.
@@ -74,9 +75,14 @@ impl<T: Real, const D: usize> FluidParticles<T, D> {
 
     /// Reorders every array by `order` (new index i takes old index order[i]).
     pub fn permute(&mut self, order: &[u32]) {
-        fn apply<X: Copy>(v: &mut Vec<X>, order: &[u32]) {
+        fn apply<X: Copy + Send + Sync>(v: &mut Vec<X>, order: &[u32]) {
             let old = std::mem::take(v);
-            v.extend(order.iter().map(|&i| old[i as usize]));
+            v.par_extend(
+                order
+                    .par_iter()
+                    .with_min_len(1024)
+                    .map(|&i| old[i as usize]),
+            );
         }
         for_each_array!(self, apply, order);
     }

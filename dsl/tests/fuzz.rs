@@ -129,11 +129,30 @@ fn mutate(src: &str, donors: &[String], rng: &mut Rng) -> String {
                 if !words.is_empty() {
                     let (a, b) = words[rng.below(words.len())];
                     let repl = [
-                        "domain", "walls", "region", "slide", "set", "let", "gauge", "m",
-                        "kg/m3", "deg", "top", "reach", "box", "polyline", "water", "abs",
-                        "sqrt", "dimension", "3", "2",
+                        "domain",
+                        "walls",
+                        "region",
+                        "slide",
+                        "set",
+                        "let",
+                        "gauge",
+                        "m",
+                        "kg/m3",
+                        "deg",
+                        "top",
+                        "reach",
+                        "box",
+                        "polyline",
+                        "water",
+                        "abs",
+                        "sqrt",
+                        "dimension",
+                        "3",
+                        "2",
                     ][rng.below(20)];
-                    s = format!("{}{}{}", &text[..a], repl, &text[b..]).chars().collect();
+                    s = format!("{}{}{}", &text[..a], repl, &text[b..])
+                        .chars()
+                        .collect();
                 }
             }
             _ => {}
