@@ -445,12 +445,7 @@ mod tests {
             domain: Aabb::new(&vec![0.0; dim], &hi),
             periodic: vec![false; dim],
             pressure_gradient: Vec::new(),
-            fluids: vec![FluidMaterial {
-                name: "water".into(),
-                density: 1000.0,
-                viscosity: 1e-3,
-                bingham: None,
-            }],
+            fluids: vec![FluidMaterial::water()],
             regions: vec![FluidRegion {
                 material: 0,
                 shape: RegionShape::Box(Aabb::new(&vec![0.0; dim], &col)),
@@ -530,12 +525,7 @@ mod tests {
             domain: Aabb::new(&[0.0, 0.0], &[1.0, 1.0]),
             periodic: vec![false, false],
             pressure_gradient: Vec::new(),
-            fluids: vec![FluidMaterial {
-                name: "water".into(),
-                density: 1000.0,
-                viscosity: 1e-3,
-                bingham: None,
-            }],
+            fluids: vec![FluidMaterial::water()],
             regions: vec![FluidRegion {
                 material: 0,
                 shape: RegionShape::BelowLevel(0.5),

@@ -304,12 +304,7 @@ mod tests {
             domain: Aabb::new(&[-t, -t], &[2.0 + t, 2.0]),
             periodic: vec![false, false],
             pressure_gradient: Vec::new(),
-            fluids: vec![FluidMaterial {
-                name: "water".into(),
-                density: 1000.0,
-                viscosity: 1e-3,
-                bingham: None,
-            }],
+            fluids: vec![FluidMaterial::water()],
             regions: vec![FluidRegion {
                 material: 0,
                 shape: RegionShape::BelowLevel(1.0),

@@ -25,6 +25,18 @@ pub struct FluidMaterial {
     pub bingham: Option<Bingham>,
 }
 
+impl FluidMaterial {
+    /// Fresh water near 20 C as the scenes' default: Newtonian, 1000 kg/m3, 1e-3 Pa s.
+    pub fn water() -> Self {
+        FluidMaterial {
+            name: "water".into(),
+            density: 1000.0,
+            viscosity: 1e-3,
+            bingham: None,
+        }
+    }
+}
+
 /// Bingham law tau = eta gamma_dot + tau_y through the Papanastasiou (1987)
 /// effective viscosity eta_eff = eta + tau_y (1 - exp(-m gamma_dot)) / gamma_dot, capped at
 /// `max_viscosity`.
