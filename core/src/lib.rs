@@ -7,6 +7,7 @@
 
 pub mod bodies;
 pub mod build;
+pub mod checkpoint;
 pub mod eos;
 pub mod exclusion;
 pub mod gauges;

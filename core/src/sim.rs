@@ -267,6 +267,12 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         self.next_dt = self.dt_limits().choose();
     }
 
+    /// Sorts both grids at the current positions (after a checkpoint's state is restored).
+    pub(crate) fn regrid(&mut self) {
+        self.fluid_grid.rebuild(&self.fluid.pos);
+        self.wall_grid.rebuild(&self.walls.pos);
+    }
+
     /// Moves every body's particles (position, velocity, acceleration) to its current state
     /// and re-sorts the wall grid.
     fn place_body_particles(&mut self) {

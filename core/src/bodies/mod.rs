@@ -168,6 +168,16 @@ impl Body {
         self.motion.stopped()
     }
 
+    /// What the body's motion carries between steps beyond [`BodyState`] (for a checkpoint).
+    pub fn motion_memory(&self) -> Vec<f64> {
+        self.motion.memory()
+    }
+
+    /// Restores what [`Body::motion_memory`] gave; false when `m` does not fit this motion.
+    pub fn recall_motion(&mut self, m: &[f64]) -> bool {
+        self.motion.recall(m)
+    }
+
     /// Position, velocity and acceleration of particle `k` (world frame): the first verb of
     /// the coupling, placing the body's particles from its state.
     pub fn particle(&self, k: usize) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {

@@ -75,6 +75,15 @@ pub trait Motion: fmt::Debug + Send + Sync {
     }
     /// A boxed copy (bodies are cloned with the simulation).
     fn boxed(&self) -> Box<dyn Motion>;
+    /// What the motion carries from one step to the next beyond the body's state, for a
+    /// checkpoint (empty for a motion that carries nothing).
+    fn memory(&self) -> Vec<f64> {
+        Vec::new()
+    }
+    /// Takes back what [`Motion::memory`] gave; false when `m` is not of its form.
+    fn recall(&mut self, m: &[f64]) -> bool {
+        m.is_empty()
+    }
 }
 
 /// The motion a scene's `BodyMotion` asks for; `direction` and `normal` are the unit
@@ -223,6 +232,27 @@ impl Motion for Sliding {
 
     fn boxed(&self) -> Box<dyn Motion> {
         Box::new(self.clone())
+    }
+
+    /// The stop flag and the last load's drive and friction deceleration.
+    fn memory(&self) -> Vec<f64> {
+        vec![
+            f64::from(u8::from(self.stopped)),
+            self.drive,
+            self.deceleration,
+        ]
+    }
+
+    fn recall(&mut self, m: &[f64]) -> bool {
+        match m {
+            &[stopped, drive, deceleration] if stopped == 0.0 || stopped == 1.0 => {
+                self.stopped = stopped == 1.0;
+                self.drive = drive;
+                self.deceleration = deceleration;
+                true
+            }
+            _ => false,
+        }
     }
 }
 

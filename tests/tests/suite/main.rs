@@ -10,6 +10,7 @@ mod bingham;
 mod body_viscous;
 mod buchner;
 mod bundled;
+mod checkpoint;
 mod dam_break;
 mod enet_grilli;
 mod excluded;
