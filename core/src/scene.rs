@@ -309,6 +309,10 @@ pub struct OutputSettings {
     pub vtk_every: Option<f64>,
     /// Gauge sampling interval (s); None: 1/200 of the duration.
     pub gauge_every: Option<f64>,
+    /// Checkpoint interval (s of simulated time); None: a checkpoint only when the run is
+    /// stopped by a signal.
+    #[serde(default)]
+    pub checkpoint_every: Option<f64>,
     /// Time-series gauges, written to gauges.csv.
     pub gauges: Vec<Gauge>,
     /// Free-surface profiles, written to profiles.csv.
@@ -848,6 +852,9 @@ impl Scene {
         let o = &self.output;
         if let Some(e) = o.gauge_every {
             positive("gauge interval", e)?;
+        }
+        if let Some(e) = o.checkpoint_every {
+            positive("checkpoint interval", e)?;
         }
         for g in &o.gauges {
             match g {

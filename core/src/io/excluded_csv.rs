@@ -44,6 +44,19 @@ impl ExcludedWriter {
         })
     }
 
+    /// The excluded.csv of an earlier run, cut back to `len` bytes, to go on appending.
+    pub fn reopen(path: &Path, names: &[String], len: u64) -> io::Result<Self> {
+        Ok(ExcludedWriter {
+            file: super::reopen_at(path, len)?,
+            names: names.to_vec(),
+        })
+    }
+
+    /// Bytes written so far.
+    pub fn bytes(&mut self) -> io::Result<u64> {
+        super::written(&mut self.file)
+    }
+
     /// Appends the rows and flushes.
     pub fn write(&mut self, rows: &[Excluded]) -> io::Result<()> {
         if rows.is_empty() {

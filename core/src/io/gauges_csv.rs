@@ -83,6 +83,19 @@ impl GaugeWriter {
         })
     }
 
+    /// The gauges.csv of an earlier run, cut back to `len` bytes, to go on appending (resume).
+    pub fn reopen(path: &Path, gauges: &[Gauge], len: u64) -> std::io::Result<Self> {
+        Ok(GaugeWriter {
+            file: super::reopen_at(path, len)?,
+            gauges: gauges.to_vec(),
+        })
+    }
+
+    /// Bytes written so far.
+    pub fn bytes(&mut self) -> std::io::Result<u64> {
+        super::written(&mut self.file)
+    }
+
     /// Appends the gauges' values at the simulation's time and flushes.
     pub fn sample<T: Real, const D: usize>(
         &mut self,

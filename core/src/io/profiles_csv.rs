@@ -15,6 +15,8 @@ pub struct ProfileWriter {
     file: std::io::BufWriter<std::fs::File>,
     /// (profile index, time) not yet written, earliest first.
     pending: Vec<(usize, f64)>,
+    /// Profile times in all.
+    total: usize,
     profiles: Vec<Profile>,
     /// Material names, for the `surface of` column.
     names: Vec<String>,
@@ -28,18 +30,48 @@ impl ProfileWriter {
             file,
             "profile,requested time [s],time [s],x [m],y [m],surface [m],surface of"
         )?;
+        Ok(Self::with_file(file, profiles, names))
+    }
+
+    /// The profiles.csv of an earlier run, cut back to `len` bytes, with its first
+    /// `written` profile times done, to go on appending (resume).
+    pub fn reopen(
+        path: &Path,
+        profiles: &[Profile],
+        names: &[String],
+        (len, written): (u64, usize),
+    ) -> std::io::Result<Self> {
+        let mut w = Self::with_file(super::reopen_at(path, len)?, profiles, names);
+        w.pending.drain(..written.min(w.pending.len()));
+        Ok(w)
+    }
+
+    fn with_file(
+        file: std::io::BufWriter<std::fs::File>,
+        profiles: &[Profile],
+        names: &[String],
+    ) -> Self {
         let mut pending: Vec<(usize, f64)> = profiles
             .iter()
             .enumerate()
             .flat_map(|(i, p)| p.times.iter().map(move |&t| (i, t)))
             .collect();
         pending.sort_by(|a, b| a.1.total_cmp(&b.1));
-        Ok(ProfileWriter {
+        ProfileWriter {
             file,
+            total: pending.len(),
             pending,
             profiles: profiles.to_vec(),
             names: names.to_vec(),
-        })
+        }
+    }
+
+    /// Bytes written so far and profile times done.
+    pub fn position(&mut self) -> std::io::Result<(u64, usize)> {
+        Ok((
+            super::written(&mut self.file)?,
+            self.total - self.pending.len(),
+        ))
     }
 
     /// Writes every profile whose time has come, and flushes.

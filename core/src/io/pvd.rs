@@ -22,6 +22,17 @@ impl PvdCollection {
         }
     }
 
+    /// A collection that already lists `entries` (a resumed run), rewritten at once so that
+    /// it lists no snapshot written after the checkpoint.
+    pub fn resume(path: &Path, entries: Vec<(f64, String)>) -> io::Result<Self> {
+        let c = PvdCollection {
+            path: path.to_path_buf(),
+            entries,
+        };
+        write_string_atomic(&c.path, &c.render())?;
+        Ok(c)
+    }
+
     /// Adds a snapshot (time in s, file name relative to the collection) and rewrites the file.
     pub fn push(&mut self, time: f64, file: &str) -> io::Result<()> {
         self.entries.push((time, file.to_string()));

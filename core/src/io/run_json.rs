@@ -76,8 +76,23 @@ pub struct RunReport {
     pub snapshots: usize,
     /// Particles excluded (left the domain or the density band), per material with their mass.
     pub excluded: ExclusionReport,
+    /// Checkpoints written, their cost, and where the run was resumed.
+    pub checkpoints: CheckpointReport,
     /// "completed" or the failure message.
     pub status: String,
+}
+
+/// The checkpoints of a run, as written to run.json.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct CheckpointReport {
+    /// Checkpoints written (counting those of the runs this one continues).
+    pub written: u64,
+    /// Size of the last one (bytes).
+    pub last_bytes: u64,
+    /// Wall-clock seconds spent writing them in this run.
+    pub seconds: f64,
+    /// Simulated time (s) this run was resumed from, when it continues a checkpoint.
+    pub resumed_from: Option<f64>,
 }
 
 /// The report of `sim` as it stands: `threads` workers, `wall` seconds of the step loop,
@@ -134,6 +149,7 @@ pub fn report<T: Real, const D: usize>(
         },
         snapshots,
         excluded: sim.exclusions.report(&sim.params.material_names),
+        checkpoints: CheckpointReport::default(),
         status,
     }
 }

@@ -157,6 +157,54 @@ impl Snapshots {
         }
     }
 
+    /// The collections of a resumed run that had written snapshots at `times`; refused when
+    /// a listed snapshot is missing.
+    pub fn resume(
+        dir: &Path,
+        stem: &str,
+        with_bodies: bool,
+        times: &[f64],
+    ) -> std::io::Result<Self> {
+        let entries = |part: &str| -> std::io::Result<Vec<(f64, String)>> {
+            times
+                .iter()
+                .enumerate()
+                .map(|(i, &t)| {
+                    let file = format!("{stem}{part}_{i:05}.vtu");
+                    if dir.join(&file).is_file() {
+                        Ok((t, file))
+                    } else {
+                        Err(std::io::Error::new(
+                            std::io::ErrorKind::NotFound,
+                            format!("snapshot {file} of the checkpoint's run is missing"),
+                        ))
+                    }
+                })
+                .collect()
+        };
+        let pvd = PvdCollection::resume(&dir.join(format!("{stem}.pvd")), entries("")?)?;
+        let bodies = if with_bodies {
+            Some(PvdCollection::resume(
+                &dir.join(format!("{stem}_bodies.pvd")),
+                entries("_bodies")?,
+            )?)
+        } else {
+            None
+        };
+        Ok(Snapshots {
+            dir: dir.to_path_buf(),
+            stem: stem.to_string(),
+            pvd,
+            bodies,
+            count: times.len(),
+        })
+    }
+
+    /// Times of the snapshots written (s).
+    pub fn times(&self) -> Vec<f64> {
+        self.pvd.entries().iter().map(|(t, _)| *t).collect()
+    }
+
     /// Time of the last snapshot written (s).
     pub fn last_time(&self) -> Option<f64> {
         self.pvd.entries().last().map(|(t, _)| *t)

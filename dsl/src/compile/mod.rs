@@ -566,12 +566,19 @@ fn read<'i>(
                     "the output interval",
                     "output vtk every 0.05 s",
                 )?;
-                if kind == "vtk" {
-                    cx.once("output vtk", &st_for_err)?;
-                    output.vtk_every = Some(v);
-                } else {
-                    cx.once("output gauges", &st_for_err)?;
-                    output.gauge_every = Some(v);
+                match kind.as_str() {
+                    "vtk" => {
+                        cx.once("output vtk", &st_for_err)?;
+                        output.vtk_every = Some(v);
+                    }
+                    "checkpoint" => {
+                        cx.once("output checkpoint", &st_for_err)?;
+                        output.checkpoint_every = Some(v);
+                    }
+                    _ => {
+                        cx.once("output gauges", &st_for_err)?;
+                        output.gauge_every = Some(v);
+                    }
                 }
             }
             Rule::let_st => {
