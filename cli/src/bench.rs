@@ -190,7 +190,9 @@ fn run_one(
     scene.duration = until;
     let opts = RunOptions::quiet(until, threads);
     let mut reporter = Reporter::new(quiet, 10.0);
-    let result = solve(&scene, p, &opts, &mut |_| {}, &mut |p| reporter.update(p));
+    let result = solve(&scene, (p, None), &opts, &mut |_| {}, &mut |p| {
+        reporter.update(p)
+    });
     reporter.finish();
     match result {
         Ok(o) => {
@@ -210,6 +212,10 @@ fn run_one(
             })
         }
         Err(SolveError::Build(e)) => {
+            eprintln!("error: {e}");
+            Err(ExitCode::from(2))
+        }
+        Err(SolveError::Checkpoint(e)) => {
             eprintln!("error: {e}");
             Err(ExitCode::from(2))
         }

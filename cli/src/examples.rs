@@ -62,7 +62,7 @@ pub fn run(
         }
     };
     let mut reporter = Reporter::new(quiet, 2.0);
-    let result = solve(&scene, precision, &opts, &mut on_build, &mut |p| {
+    let result = solve(&scene, (precision, None), &opts, &mut on_build, &mut |p| {
         reporter.update(p)
     });
     reporter.finish();

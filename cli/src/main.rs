@@ -5,6 +5,7 @@ mod bench;
 mod examples;
 mod output_dir;
 mod progress;
+mod resume;
 mod scenario_cmd;
 mod solve;
 mod stop;
@@ -30,7 +31,7 @@ pub enum Precision {
     name = "slidewave",
     version,
     about = "Weakly-compressible SPH for submarine landslides and the waves they raise",
-    after_help = "Examples:\n  slidewave check scenarios/dam-break-2d.sw\n  slidewave run scenarios/dam-break-2d.sw --out out/dam-break\n  slidewave run scenarios/site-transect-2d.sw --precision f32 --spacing 0.02\n  slidewave example hydrostatic-2d --until 1.0\n  slidewave bench --spacings 0.02,0.01 --threads 1,2\n  slidewave study viscosity scenarios/rzadkiewicz-1997-sand.sw --spacing 0.04 --max-viscosity 1e5\n\nExit codes: 0 ok, 1 the run failed, 2 bad input, 130/143 stopped by SIGINT/SIGTERM (last snapshot and run.json written)."
+    after_help = "Examples:\n  slidewave check scenarios/dam-break-2d.sw\n  slidewave run scenarios/dam-break-2d.sw --out out/dam-break\n  slidewave run scenarios/dam-break-2d.sw --out out/dam-break --overwrite --checkpoint-every 0.1\n  slidewave resume out/dam-break\n  slidewave run scenarios/site-transect-2d.sw --precision f32 --spacing 0.02\n  slidewave example hydrostatic-2d --until 1.0\n  slidewave bench --spacings 0.02,0.01 --threads 1,2\n  slidewave study viscosity scenarios/rzadkiewicz-1997-sand.sw --spacing 0.04 --max-viscosity 1e5\n\nExit codes: 0 ok, 1 the run failed, 2 bad input, 130/143 stopped by SIGINT/SIGTERM (last snapshot, a checkpoint and run.json written; `slidewave resume` continues)."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -203,6 +204,23 @@ enum Command {
         run: RunArgs,
         #[command(flatten)]
         limit: LimitArg,
+        /// Write a checkpoint every so many seconds of simulated time (replaces the
+        /// scenario's `output checkpoint every`); `slidewave resume` continues from it. A
+        /// run stopped by SIGINT or SIGTERM writes one in any case.
+        #[arg(long, allow_negative_numbers = true)]
+        checkpoint_every: Option<f64>,
+    },
+    /// Continue a run from the newest good checkpoint in its output folder, appending to its
+    /// .pvd, gauges.csv, profiles.csv and excluded.csv; it ends as the uninterrupted run would
+    /// have, bit for bit. The scenario must be unchanged.
+    Resume {
+        /// The run's output folder.
+        dir: PathBuf,
+        #[command(flatten)]
+        threads: ThreadsArg,
+        /// No progress display.
+        #[arg(long)]
+        quiet: bool,
     },
     /// Parse and check a scenario and print its summary (particles per material, model plan,
     /// estimated dt and memory). Nothing is run.
@@ -312,11 +330,22 @@ fn default_threads() -> usize {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { file, run, limit } => {
+        Command::Run {
+            file,
+            run,
+            limit,
+            checkpoint_every,
+        } => {
             let (until, threads) = match (run.until.get(), run.threads.get()) {
                 (Ok(t), Ok(n)) => (t, n),
                 (Err(code), _) | (_, Err(code)) => return code,
             };
+            if let Some(t) = checkpoint_every
+                && !(t.is_finite() && t > 0.0)
+            {
+                eprintln!("error: --checkpoint-every must be a positive number of seconds");
+                return ExitCode::from(2);
+            }
             let inputs = scenario_cmd::Inputs {
                 file,
                 spacing: run.spacing.spacing,
@@ -327,9 +356,21 @@ fn main() -> ExitCode {
                 (&run.output.out, run.output.overwrite),
                 run.precision.precision,
                 threads,
-                until,
+                (until, checkpoint_every),
                 run.output.quiet,
             )
+        }
+        Command::Resume {
+            dir,
+            threads,
+            quiet,
+        } => {
+            let threads = match threads.threads.map(|n| checked_threads(n.get())) {
+                Some(Err(code)) => return code,
+                Some(Ok(n)) => Some(n),
+                None => None,
+            };
+            resume::resume(&dir, threads, quiet)
         }
         Command::Check {
             file,

@@ -7,12 +7,14 @@ use std::path::Path;
 use std::process::ExitCode;
 
 /// True for a file name a run writes: its report, gauges, profiles, exclusions, snapshots,
-/// the copy of the scenario, and a temporary file of an interrupted write.
+/// checkpoints, the copy of the scenario, and a temporary file of an interrupted write.
 fn written_by_a_run(name: &str) -> bool {
     matches!(
         name,
         "run.json" | "gauges.csv" | "profiles.csv" | "excluded.csv"
-    ) || [".vtu", ".pvd", ".sw"].iter().any(|e| name.ends_with(e))
+    ) || [".vtu", ".pvd", ".sw", ".swc"]
+        .iter()
+        .any(|e| name.ends_with(e))
         || (name.starts_with('.') && name.ends_with(".tmp"))
 }
 

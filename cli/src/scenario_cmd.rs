@@ -82,13 +82,13 @@ pub fn precision_of(flag: Option<Precision>, scenario: &Scenario) -> Precision {
     })
 }
 
-/// `slidewave run`.
+/// `slidewave run`; `checkpoint_every`: `--checkpoint-every` (s of simulated time).
 pub fn run(
     inputs: &Inputs,
     (out, overwrite): (&Path, bool),
     precision: Option<Precision>,
     threads: usize,
-    until: Option<f64>,
+    (until, checkpoint_every): (Option<f64>, Option<f64>),
     quiet: bool,
 ) -> ExitCode {
     let (scenario, src) = match load(inputs) {
@@ -115,8 +115,24 @@ pub fn run(
         return ExitCode::from(1);
     }
     let precision = precision_of(precision, &scenario);
+    // `resume` finds the scenario again by this path, from any working folder.
+    let absolute = std::fs::canonicalize(&inputs.file).unwrap_or_else(|_| inputs.file.clone());
+    let job = crate::resume::Job {
+        scenario: absolute,
+        spacing: inputs.spacing,
+        max_particles: inputs.max_particles,
+        precision: match precision {
+            Precision::F32 => "f32",
+            Precision::F64 => "f64",
+        }
+        .into(),
+        until,
+        threads,
+        checkpoint_every,
+    };
     let opts = RunOptions {
         stop: crate::stop::on_signals(),
+        checkpoint: Some(job.checkpointing(&scene)),
         ..RunOptions::for_scene(&scene, Some(out.to_path_buf()), threads)
     };
     let mut on_build = |s: &str| {
@@ -125,7 +141,7 @@ pub fn run(
         }
     };
     let mut reporter = Reporter::new(quiet, 10.0);
-    let result = solve(&scene, precision, &opts, &mut on_build, &mut |p| {
+    let result = solve(&scene, (precision, None), &opts, &mut on_build, &mut |p| {
         reporter.update(p)
     });
     reporter.finish();

@@ -1,6 +1,7 @@
 //! The one place where precision and dimension become types.
 
 use crate::Precision;
+use slidewave_core::checkpoint::{CheckpointError, Loaded, fingerprint};
 use slidewave_core::io::run_json::RunReport;
 use slidewave_core::runner::{Progress, RunError, RunOptions, run};
 use slidewave_core::{BuildError, Real, Scene, build};
@@ -17,6 +18,8 @@ pub struct Outcome {
 pub enum SolveError {
     /// The scene could not be built (bad input).
     Build(BuildError),
+    /// The checkpoint to resume from does not fit the scene (bad input).
+    Checkpoint(CheckpointError),
     /// The run stopped (health check or I/O).
     Run(RunError),
 }
@@ -24,10 +27,23 @@ pub enum SolveError {
 fn solve_typed<T: Real, const D: usize>(
     scene: &Scene,
     opts: &RunOptions,
+    from: Option<&Loaded>,
     on_build: &mut dyn FnMut(&str),
     progress: &mut (dyn FnMut(&Progress) + Send),
 ) -> Result<Outcome, SolveError> {
     let mut sim = build::<T, D>(scene).map_err(SolveError::Build)?;
+    let mut resumed;
+    let opts = match from {
+        Some(loaded) => {
+            let position = loaded
+                .restore(&mut sim, fingerprint(scene))
+                .map_err(SolveError::Checkpoint)?;
+            resumed = opts.clone();
+            resumed.resume = Some(position);
+            &resumed
+        }
+        None => opts,
+    };
     on_build(&format!(
         "{}: {} fluid + {} wall particles, {}D {}, dp = {} m, h = {:.4} m, c0 = {:.2} m/s\n{}",
         scene.name,
@@ -76,6 +92,7 @@ pub fn with_types<J: TypedJob>(
 struct Solve<'a, 'b> {
     scene: &'a Scene,
     opts: &'a RunOptions,
+    from: Option<&'a Loaded>,
     on_build: &'b mut dyn FnMut(&str),
     progress: &'b mut (dyn FnMut(&Progress) + Send),
 }
@@ -83,14 +100,21 @@ struct Solve<'a, 'b> {
 impl TypedJob for Solve<'_, '_> {
     type Output = Result<Outcome, SolveError>;
     fn run<T: Real, const D: usize>(self) -> Self::Output {
-        solve_typed::<T, D>(self.scene, self.opts, self.on_build, self.progress)
+        solve_typed::<T, D>(
+            self.scene,
+            self.opts,
+            self.from,
+            self.on_build,
+            self.progress,
+        )
     }
 }
 
-/// Builds and runs `scene` with the solver of the given precision and the scene's dimension.
+/// Builds and runs `scene` with the solver of the given precision and the scene's dimension;
+/// `from`: a checkpoint of this scene to continue from (its state replaces the built one).
 pub fn solve(
     scene: &Scene,
-    precision: Precision,
+    (precision, from): (Precision, Option<&Loaded>),
     opts: &RunOptions,
     on_build: &mut dyn FnMut(&str),
     progress: &mut (dyn FnMut(&Progress) + Send),
@@ -98,6 +122,7 @@ pub fn solve(
     let job = Solve {
         scene,
         opts,
+        from,
         on_build,
         progress,
     };
@@ -163,6 +188,10 @@ pub fn report_outcome(
             eprintln!("error: {e}");
             ExitCode::from(2)
         }
+        Err(SolveError::Checkpoint(e)) => {
+            eprintln!("error: cannot resume: {e}");
+            ExitCode::from(2)
+        }
         Err(SolveError::Run(RunError::Health { error, .. })) => {
             eprintln!("error: the run stopped: {error}");
             eprintln!(
@@ -171,11 +200,23 @@ pub fn report_outcome(
             );
             ExitCode::from(1)
         }
-        Err(SolveError::Run(RunError::Interrupted { signal, time, .. })) => {
+        Err(SolveError::Run(RunError::Interrupted {
+            signal,
+            time,
+            report,
+        })) => {
+            let checkpoint = if report.checkpoints.written > 0 {
+                ", a checkpoint"
+            } else {
+                ""
+            };
             eprintln!(
-                "stopped: signal {signal} at t = {time:.4} s; the last snapshot and run.json (status \"interrupted\") are in {}",
+                "stopped: signal {signal} at t = {time:.4} s; the last snapshot{checkpoint} and run.json (status \"interrupted\") are in {}",
                 out.display()
             );
+            if report.checkpoints.written > 0 {
+                eprintln!("continue with: slidewave resume {}", out.display());
+            }
             // The shell's convention: 128 + the signal's number (130 SIGINT, 143 SIGTERM).
             ExitCode::from(u8::try_from(128 + signal).unwrap_or(1))
         }

@@ -355,8 +355,30 @@ fn an_output_folder_with_files_is_refused_unless_overwrite() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// Sends `name` (TERM, INT) to `child` once `first` exists and `ms` milliseconds have
+/// passed, and returns its output.
+fn signal_when_running(
+    child: std::process::Child,
+    (first, ms): (&std::path::Path, u64),
+    name: &str,
+) -> std::process::Output {
+    let started = std::time::Instant::now();
+    while !first.exists() && started.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(ms));
+    // The shell's own `kill` (a fresh machine may have no kill binary).
+    let sent = Command::new("sh")
+        .args(["-c", &format!("kill -{name} {}", child.id())])
+        .status()
+        .expect("sh runs");
+    assert!(sent.success());
+    child.wait_with_output().expect("ends")
+}
+
 /// SIGTERM and SIGINT end a run at the next step boundary: exit 143 and 130, the last
-/// snapshot in the .pvd, run.json with status "interrupted".
+/// snapshot in the .pvd, a checkpoint, run.json with status "interrupted"; `resume`
+/// continues it (and stops the same way on a signal).
 #[test]
 fn signals_end_a_run_cleanly_with_its_report() {
     for (signal, name, code) in [(15, "TERM", 143), (2, "INT", 130)] {
@@ -369,27 +391,42 @@ fn signals_end_a_run_cleanly_with_its_report() {
             .stderr(std::process::Stdio::piped())
             .spawn()
             .expect("starts");
-        // Wait for the first snapshot: the run is then stepping (1,000 s of it remain).
-        let first = d.join("dam-break-2d_00000.vtu");
-        let started = std::time::Instant::now();
-        while !first.exists() && started.elapsed().as_secs() < 60 {
-            std::thread::sleep(std::time::Duration::from_millis(50));
-        }
-        std::thread::sleep(std::time::Duration::from_millis(500));
-        // The shell's own `kill` (a fresh machine may have no kill binary).
-        let sent = Command::new("sh")
-            .args(["-c", &format!("kill -{name} {}", child.id())])
-            .status()
-            .expect("sh runs");
-        assert!(sent.success());
-        let out = child.wait_with_output().expect("ends");
+        // Once the first snapshot is there the run is stepping (1,000 s of it remain).
+        let out = signal_when_running(child, (&d.join("dam-break-2d_00000.vtu"), 500), name);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(code), "{err}");
+        assert!(err.contains("slidewave resume"), "{err}");
+        assert!(d.join("checkpoint.swc").exists());
         let json = std::fs::read_to_string(d.join("run.json")).expect("run.json");
         assert!(
             json.contains(&format!("\"status\": \"interrupted by signal {signal}")),
             "{json}"
         );
+        if signal == 15 {
+            let child = bin()
+                .args(["resume".as_ref(), d.as_os_str(), "--quiet".as_ref()])
+                .stdout(std::process::Stdio::null())
+                .stderr(std::process::Stdio::piped())
+                .spawn()
+                .expect("starts");
+            // The handlers are in place once the checkpoint is read; a second and a half is
+            // ample for that.
+            let out = signal_when_running(child, (&d.join("run.json"), 1500), name);
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(code), "{err}");
+            let report: serde_json::Value = serde_json::from_str(
+                &std::fs::read_to_string(d.join("run.json")).expect("run.json"),
+            )
+            .expect("parses");
+            assert!(
+                report["checkpoints"]["resumed_from"]
+                    .as_f64()
+                    .expect("resumed")
+                    > 0.0,
+                "{report}"
+            );
+            assert!(report["checkpoints"]["written"].as_u64().expect("count") >= 2);
+        }
         let pvd = std::fs::read_to_string(d.join("dam-break-2d.pvd")).expect("pvd");
         let last = pvd
             .lines()
