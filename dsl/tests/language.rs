@@ -225,6 +225,13 @@ fn errors_name_line_and_column() {
         1,
         "too coarse",
     );
+    // Exactly four spacings across, in floats a hair less (0.3 - 0.1 = 0.19999999999999998),
+    // is enough.
+    let spacing =
+        "dimension 2\nspacing 0.05 m\nduration 1 s\ndomain (0, 0) (4, 2) walls left right bottom\n";
+    ok(&format!(
+        "{spacing}material m {{ newtonian density 1000 kg/m3 }}\nregion m box (0, 0.1) (1, 0.3)\n"
+    ));
     error_at(
         &format!(
             "{BASE}material m {{ newtonian density 1000 kg/m3 }}\nregion m ellipsoid (1, 1, 1) semi_axes (1, 1, 1)\n"

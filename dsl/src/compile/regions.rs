@@ -33,8 +33,11 @@ pub(super) fn check(cx: &Ctx, st: &Statements, frame: &Frame) -> Result<()> {
             );
         }
         let thinnest = (0..dim).map(|d| b.len(d)).fold(f64::INFINITY, f64::min);
-        if thinnest / dp < MIN_PARTICLES_ACROSS {
-            return cx.err(sp.clone(), format!("the spacing is too coarse for this region: {:.1} particles across its thinnest extent ({thinnest} m)", thinnest / dp), format!("use spacing {:.4} m or finer (at least {MIN_PARTICLES_ACROSS} particles across)", thinnest / MIN_PARTICLES_ACROSS));
+        // Relative slack: a box from 0.25 to 0.45 m is 0.19999999999999998 m thick in floats,
+        // and must count as the 4 spacings of 0.05 m that it is.
+        if thinnest / dp < MIN_PARTICLES_ACROSS * (1.0 - 1e-9) {
+            let shown = (thinnest * 1e9).round() / 1e9;
+            return cx.err(sp.clone(), format!("the spacing is too coarse for this region: {:.1} particles across its thinnest extent ({shown} m)", thinnest / dp), format!("use spacing {:.4} m or finer (at least {MIN_PARTICLES_ACROSS} particles across)", thinnest / MIN_PARTICLES_ACROSS));
         }
         for (other, oshape, osp) in slides.iter().take(k) {
             if overlap(shape, oshape, domain, dp, dim) {
