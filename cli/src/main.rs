@@ -2,6 +2,7 @@
 //! monomorphised solvers (f32 | f64) x (2D | 3D); everything below is generic.
 
 mod bench;
+mod compare;
 mod examples;
 mod output_dir;
 mod progress;
@@ -31,7 +32,7 @@ pub enum Precision {
     name = "slidewave",
     version,
     about = "Weakly-compressible SPH for submarine landslides and the waves they raise",
-    after_help = "Examples:\n  slidewave check scenarios/dam-break-2d.sw\n  slidewave run scenarios/dam-break-2d.sw --out out/dam-break\n  slidewave run scenarios/dam-break-2d.sw --out out/dam-break --overwrite --checkpoint-every 0.1\n  slidewave resume out/dam-break\n  slidewave run scenarios/site-transect-2d.sw --precision f32 --spacing 0.02\n  slidewave example hydrostatic-2d --until 1.0\n  slidewave bench --spacings 0.02,0.01 --threads 1,2\n  slidewave study viscosity scenarios/rzadkiewicz-1997-sand.sw --spacing 0.04 --max-viscosity 1e5\n\nExit codes: 0 ok, 1 the run failed, 2 bad input, 130/143 stopped by SIGINT/SIGTERM (last snapshot, a checkpoint and run.json written; `slidewave resume` continues)."
+    after_help = "Examples:\n  slidewave check scenarios/dam-break-2d.sw\n  slidewave run scenarios/dam-break-2d.sw --out out/dam-break\n  slidewave run scenarios/dam-break-2d.sw --out out/dam-break --overwrite --checkpoint-every 0.1\n  slidewave resume out/dam-break\n  slidewave compare out/dam-break out/dam-break-f32\n  slidewave run scenarios/site-transect-2d.sw --precision f32 --spacing 0.02\n  slidewave example hydrostatic-2d --until 1.0\n  slidewave bench --spacings 0.02,0.01 --threads 1,2\n  slidewave study viscosity scenarios/rzadkiewicz-1997-sand.sw --spacing 0.04 --max-viscosity 1e5\n\nExit codes: 0 ok, 1 the run failed, 2 bad input, 130/143 stopped by SIGINT/SIGTERM (last snapshot, a checkpoint and run.json written; `slidewave resume` continues)."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -274,6 +275,30 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Compare two output folders of the same scenario (f32 against f64, two spacings, two
+    /// versions): per gauge and profile the largest and RMS difference, the NRMSE (RMS over
+    /// A's range, or over the resolution when that is larger), Pearson's r and the lag of best
+    /// correlation; velocity, pressure and free surface on the last common snapshot (matched
+    /// by particle id, else on a grid of cells two spacings wide); a verdict. Writes
+    /// compare.json. Exit 0 within the thresholds, 1 not, 2 bad input.
+    Compare {
+        /// The reference run's output folder.
+        a: PathBuf,
+        /// The other run's output folder.
+        b: PathBuf,
+        /// Folder for compare.json (default: B).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Largest NRMSE of a gauge or profile.
+        #[arg(long, default_value_t = 0.05)]
+        max_nrmse: f64,
+        /// Smallest Pearson's r of a gauge that varies.
+        #[arg(long, default_value_t = 0.9)]
+        min_pearson: f64,
+        /// Largest NRMSE of velocity, pressure and free surface on the last common snapshot.
+        #[arg(long, default_value_t = 0.1)]
+        max_field_nrmse: f64,
+    },
     /// Studies: `viscosity` runs a scenario with explicit and with implicit viscosity at the
     /// same eta_max and prints run time, steps, slide front and largest wave at --at times.
     Study {
@@ -429,6 +454,28 @@ fn main() -> ExitCode {
                 quiet,
             };
             bench::run(&grid, &settings)
+        }
+        Command::Compare {
+            a,
+            b,
+            out,
+            max_nrmse,
+            min_pearson,
+            max_field_nrmse,
+        } => {
+            if ![max_nrmse, min_pearson, max_field_nrmse]
+                .iter()
+                .all(|x| x.is_finite() && *x >= 0.0)
+            {
+                eprintln!("error: the thresholds must be numbers of at least 0");
+                return ExitCode::from(2);
+            }
+            let th = compare::Thresholds {
+                series_nrmse: max_nrmse,
+                pearson: min_pearson,
+                field_nrmse: max_field_nrmse,
+            };
+            compare::compare(&a, &b, out.as_deref(), th)
         }
         Command::Study {
             what: StudyKind::Viscosity,

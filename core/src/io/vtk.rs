@@ -93,3 +93,49 @@ pub fn write_vtu(path: &Path, points: FieldValues, fields: Vec<PointField>) -> i
             .map_err(|e| io::Error::other(format!("VTK write failed: {e}")))
     })
 }
+
+/// A `.vtu` read back: its points and its point-data arrays, widened to f64.
+#[derive(Clone, Debug, Default)]
+pub struct PointSet {
+    /// Points, 3 components each (z = 0 in 2D).
+    pub points: Vec<[f64; 3]>,
+    /// Point-data arrays: name, components per point, values.
+    pub fields: Vec<(String, usize, Vec<f64>)>,
+}
+
+impl PointSet {
+    /// The array called `name` with its components per point.
+    pub fn field(&self, name: &str) -> Option<(usize, &[f64])> {
+        self.fields
+            .iter()
+            .find(|f| f.0 == name)
+            .map(|f| (f.1, f.2.as_slice()))
+    }
+}
+
+/// Reads a `.vtu` of one inline piece (what [`write_vtu`] writes) back.
+pub fn read_vtu(path: &Path) -> io::Result<PointSet> {
+    let bad = |why: String| io::Error::new(io::ErrorKind::InvalidData, why);
+    let vtk = Vtk::import(path).map_err(|e| bad(format!("{}: {e}", path.display())))?;
+    let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
+        return Err(bad(format!("{}: not an unstructured grid", path.display())));
+    };
+    let Some(Piece::Inline(piece)) = pieces.into_iter().next() else {
+        return Err(bad(format!("{}: no inline piece", path.display())));
+    };
+    let coords: Vec<f64> = piece
+        .points
+        .cast_into()
+        .ok_or_else(|| bad(format!("{}: points are not numbers", path.display())))?;
+    let points = coords.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+    let mut fields = Vec::new();
+    for a in piece.data.point {
+        if let Attribute::DataArray(d) = a {
+            let comps = d.elem.num_comp() as usize;
+            if let Some(v) = d.data.cast_into::<f64>() {
+                fields.push((d.name, comps.max(1), v));
+            }
+        }
+    }
+    Ok(PointSet { points, fields })
+}

@@ -1,0 +1,141 @@
+//! `slidewave compare`: a folder against itself differs by nothing; f32 against f64 of the
+//! dam break differs by far less than halving the spacing does; thresholds decide the exit
+//! code; folders that are not outputs of the same scenario are bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_slidewave"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("slidewave-compare-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("tmp dir");
+    d
+}
+
+fn dam_break(out: &Path, spacing: &str, precision: &str) {
+    let scenario = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../scenarios")
+        .join("dam-break-2d.sw");
+    let o = bin()
+        .arg("run")
+        .arg(scenario)
+        .arg("--out")
+        .arg(out)
+        .args([
+            "--until",
+            "0.4",
+            "--spacing",
+            spacing,
+            "--precision",
+            precision,
+        ])
+        .arg("--quiet")
+        .output()
+        .expect("runs");
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+}
+
+fn compare(a: &Path, b: &Path, extra: &[&str]) -> (Output, serde_json::Value) {
+    let out = bin()
+        .arg("compare")
+        .arg(a)
+        .arg(b)
+        .args(extra)
+        .output()
+        .expect("runs");
+    let json = std::fs::read_to_string(b.join("compare.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok())
+        .unwrap_or(serde_json::Value::Null);
+    (out, json)
+}
+
+fn nrmse(report: &serde_json::Value, part: &str, name: &str) -> f64 {
+    report[part]
+        .as_array()
+        .expect("rows")
+        .iter()
+        .find(|r| r["name"] == name)
+        .unwrap_or_else(|| panic!("no {part} row {name}"))["nrmse"]
+        .as_f64()
+        .expect("number")
+}
+
+#[test]
+fn compare_reports_differences_with_a_verdict() {
+    let d = tmp("dam");
+    let (f64_run, f32_run, fine) = (d.join("f64"), d.join("f32"), d.join("fine"));
+    dam_break(&f64_run, "0.04", "f64");
+    dam_break(&f32_run, "0.04", "f32");
+    dam_break(&fine, "0.02", "f64");
+
+    // Itself: nothing differs.
+    let (out, same) = compare(&f64_run, &f64_run, &[]);
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    for part in ["gauges", "profiles"] {
+        for r in same[part].as_array().expect("rows") {
+            assert_eq!(r["max"].as_f64(), Some(0.0), "{r}");
+        }
+    }
+    for f in ["velocity", "pressure", "surface"] {
+        assert_eq!(same["fields"][f]["max"].as_f64(), Some(0.0), "{f}");
+    }
+    assert_eq!(same["fields"]["matched_by"], "id");
+
+    // f32 against f64 at one spacing, and the spacing halved in f64. Whether f32 is enough is
+    // whether its difference is small next to the discretisation's: the bound is a quarter of
+    // the difference between dp 0.04 and 0.02 m, for the gauge the surge passes and for the
+    // velocity field.
+    let (out, precision) = compare(&f64_run, &f32_run, &[]);
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    let (out, spacing) = compare(&fine, &f64_run, &[]);
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    assert!(out.status.code() == Some(0), "{text}");
+    assert_eq!(spacing["fields"]["matched_by"], "grid", "other particles");
+    let gauge = "surface at (2) m [m]";
+    let (p, s) = (
+        nrmse(&precision, "gauges", gauge),
+        nrmse(&spacing, "gauges", gauge),
+    );
+    println!("{gauge}: NRMSE f32-f64 {p:.2e}, dp 0.04-0.02 {s:.2e}");
+    assert!(p < 0.25 * s, "f32 against f64 {p}, spacing {s}");
+    let (pv, sv) = (
+        precision["fields"]["velocity"]["nrmse"]
+            .as_f64()
+            .expect("v"),
+        spacing["fields"]["velocity"]["nrmse"].as_f64().expect("v"),
+    );
+    println!("velocity: NRMSE f32-f64 {pv:.2e}, dp 0.04-0.02 {sv:.2e}");
+    assert!(pv < 0.25 * sv, "f32 against f64 {pv}, spacing {sv}");
+
+    // A threshold the spacing's difference passes: exit 1, and the verdict names the gauge.
+    let (out, strict) = compare(&fine, &f64_run, &["--max-nrmse", "0.001"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(strict["within"], false);
+    assert!(
+        strict["verdict"].as_str().expect("text").contains(gauge),
+        "{}",
+        strict["verdict"]
+    );
+
+    // Bad input: not an output folder; another scenario.
+    let (out, _) = compare(&d, &f64_run, &[]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not a slidewave output folder"));
+    let other = d.join("other");
+    std::fs::create_dir_all(&other).expect("mkdir");
+    let report = std::fs::read_to_string(f64_run.join("run.json")).expect("run.json");
+    std::fs::write(
+        other.join("run.json"),
+        report.replace("\"dam-break-2d\"", "\"another-scene\""),
+    )
+    .expect("write");
+    let (out, _) = compare(&f64_run, &other, &[]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("different scenarios"));
+    let _ = std::fs::remove_dir_all(&d);
+}
