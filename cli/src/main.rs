@@ -5,6 +5,7 @@ mod bench;
 mod compare;
 mod examples;
 mod output_dir;
+mod plot;
 mod progress;
 mod resume;
 mod scenario_cmd;
@@ -124,6 +125,9 @@ struct OutputArgs {
     /// CSVs, .vtu, .pvd, the scenario copy) are removed first; other files stay.
     #[arg(long)]
     overwrite: bool,
+    /// Draw the run's pictures into OUT/plots at the end (as `slidewave plot OUT`).
+    #[arg(long)]
+    plot: bool,
 }
 
 /// The flags of a command that runs one scene with output: `run` and `example`.
@@ -299,6 +303,22 @@ enum Command {
         #[arg(long, default_value_t = 0.1)]
         max_field_nrmse: f64,
     },
+    /// PNG pictures of a run into DIR/plots: gauges.png (gauges against time), tracks.png
+    /// (rigid bodies' displacement, velocity and path), profiles.png (surface profiles at
+    /// their times) and snapshot_<t>s.png (particles coloured by material or speed).
+    Plot {
+        /// The run's output folder.
+        dir: PathBuf,
+        /// Snapshot times in s (the nearest snapshot each; default: first, middle, last).
+        #[arg(long, value_delimiter = ',')]
+        at: Vec<f64>,
+        /// What the snapshots are coloured by.
+        #[arg(long, value_enum, default_value = "material")]
+        colour: plot::Colour,
+        /// Width of each picture in pixels.
+        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u32).range(300..=8000))]
+        width: u32,
+    },
     /// Studies: `viscosity` runs a scenario with explicit and with implicit viscosity at the
     /// same eta_max and prints run time, steps, slide front and largest wave at --at times.
     Study {
@@ -346,6 +366,14 @@ pub enum StudyKind {
     Viscosity,
 }
 
+/// `--plot`: the pictures of a run that completed (`code` 0), else `code` unchanged.
+fn plot_after(output: &OutputArgs, code: ExitCode) -> ExitCode {
+    if !output.plot || code != ExitCode::SUCCESS {
+        return code;
+    }
+    plot::command(&output.out, &plot::Options::default())
+}
+
 fn default_threads() -> usize {
     std::thread::available_parallelism()
         .map(|n| n.get())
@@ -376,14 +404,15 @@ fn main() -> ExitCode {
                 spacing: run.spacing.spacing,
                 max_particles: limit.max_particles,
             };
-            scenario_cmd::run(
+            let code = scenario_cmd::run(
                 &inputs,
                 (&run.output.out, run.output.overwrite),
                 run.precision.precision,
                 threads,
                 (until, checkpoint_every),
                 run.output.quiet,
-            )
+            );
+            plot_after(&run.output, code)
         }
         Command::Resume {
             dir,
@@ -418,7 +447,7 @@ fn main() -> ExitCode {
             if let Err(code) = output_dir::prepare(&run.output.out, run.output.overwrite) {
                 return code;
             }
-            examples::run(
+            let code = examples::run(
                 name,
                 &run.output.out,
                 run.precision.precision.unwrap_or(Precision::F64),
@@ -426,7 +455,8 @@ fn main() -> ExitCode {
                 run.spacing.spacing,
                 until,
                 run.output.quiet,
-            )
+            );
+            plot_after(&run.output, code)
         }
         Command::Bench {
             grid,
@@ -455,6 +485,12 @@ fn main() -> ExitCode {
             };
             bench::run(&grid, &settings)
         }
+        Command::Plot {
+            dir,
+            at,
+            colour,
+            width,
+        } => plot::command(&dir, &plot::Options { at, colour, width }),
         Command::Compare {
             a,
             b,

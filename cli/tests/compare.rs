@@ -16,7 +16,7 @@ fn tmp(name: &str) -> PathBuf {
     d
 }
 
-fn dam_break(out: &Path, spacing: &str, precision: &str) {
+fn dam_break(out: &Path, spacing: &str, precision: &str, extra: &[&str]) {
     let scenario = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../scenarios")
         .join("dam-break-2d.sw");
@@ -34,9 +34,21 @@ fn dam_break(out: &Path, spacing: &str, precision: &str) {
             precision,
         ])
         .arg("--quiet")
+        .args(extra)
         .output()
         .expect("runs");
     assert_eq!(o.status.code(), Some(0), "{o:?}");
+}
+
+/// The pixel size of a PNG, which must decode.
+fn png_size(path: &Path) -> (u32, u32) {
+    let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .expect("a PNG");
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let frame = reader.next_frame(&mut buf).expect("decodes");
+    (frame.width, frame.height)
 }
 
 fn compare(a: &Path, b: &Path, extra: &[&str]) -> (Output, serde_json::Value) {
@@ -69,9 +81,24 @@ fn nrmse(report: &serde_json::Value, part: &str, name: &str) -> f64 {
 fn compare_reports_differences_with_a_verdict() {
     let d = tmp("dam");
     let (f64_run, f32_run, fine) = (d.join("f64"), d.join("f32"), d.join("fine"));
-    dam_break(&f64_run, "0.04", "f64");
-    dam_break(&f32_run, "0.04", "f32");
-    dam_break(&fine, "0.02", "f64");
+    dam_break(&f64_run, "0.04", "f64", &["--plot"]);
+    dam_break(&f32_run, "0.04", "f32", &[]);
+    dam_break(&fine, "0.02", "f64", &[]);
+
+    // run --plot: three gauge panels of 260 pixels, one profile panel of 320, and the first,
+    // middle and last snapshots at the width of 1000 pixels.
+    let plots = f64_run.join("plots");
+    assert_eq!(png_size(&plots.join("gauges.png")), (1000, 3 * 260));
+    assert_eq!(png_size(&plots.join("profiles.png")), (1000, 320));
+    let snapshots: Vec<_> = std::fs::read_dir(&plots)
+        .expect("plots")
+        .filter_map(Result::ok)
+        .filter(|e| e.file_name().to_string_lossy().starts_with("snapshot_"))
+        .collect();
+    assert_eq!(snapshots.len(), 3);
+    for s in &snapshots {
+        assert_eq!(png_size(&s.path()).0, 1000);
+    }
 
     // Itself: nothing differs.
     let (out, same) = compare(&f64_run, &f64_run, &[]);
@@ -92,6 +119,8 @@ fn compare_reports_differences_with_a_verdict() {
     // velocity field.
     let (out, precision) = compare(&f64_run, &f32_run, &[]);
     assert_eq!(out.status.code(), Some(0), "{out:?}");
+    // compare.png: each of the three gauges, A and B over B - A, 240 pixels a panel.
+    assert_eq!(png_size(&f32_run.join("compare.png")), (1000, 6 * 240));
     let (out, spacing) = compare(&fine, &f64_run, &[]);
     let text = String::from_utf8_lossy(&out.stdout).to_string();
     assert!(out.status.code() == Some(0), "{text}");

@@ -2,17 +2,18 @@
 //! precision, spacing, thread count or version) side by side. Gauge by gauge and profile by
 //! profile the largest and RMS difference, their RMS over A's range (NRMSE), Pearson's r and
 //! for gauges the lag of best correlation; on the last common snapshot the velocity, pressure
-//! and free-surface differences; a verdict against thresholds; `compare.json` (in `--out`,
-//! else DIR_B).
+//! and free-surface differences; a verdict against thresholds; `compare.json` and
+//! `compare.png` (each gauge of A and B overlaid, B - A below it), in `--out`, else DIR_B.
 //!
 //! A difference smaller than the resolution means nothing, so each scale has a floor: the
 //! coarser spacing dp for lengths, sqrt(g dp) for speeds, rho g dp with rho = 1000 kg/m3 for
 //! pressures. A gauge or field is within the thresholds when its NRMSE is at most the
 //! threshold and, for gauges that vary, its Pearson's r at least the threshold.
 
-mod fields;
-mod series;
+pub(crate) mod fields;
+pub(crate) mod series;
 
+use crate::plot::chart::{Mark, Panel, Series};
 use fields::{FieldDifferences, compare_fields, last_common, pvd_entries};
 use serde::Serialize;
 use series::{Difference, Table, compare_series, difference};
@@ -108,10 +109,12 @@ fn floor_for(header: &str, dp: f64) -> f64 {
     }
 }
 
-fn gauges(a: &Run, b: &Run, dp: f64, th: &Thresholds) -> Result<Vec<Row>, String> {
+/// The gauges' rows and compare.png's panels: for each gauge A and B overlaid, and B - A
+/// on A's times below it.
+fn gauges(a: &Run, b: &Run, dp: f64, th: &Thresholds) -> Result<(Vec<Row>, Vec<Panel>), String> {
     let (pa, pb) = (a.dir.join("gauges.csv"), b.dir.join("gauges.csv"));
     match (pa.exists(), pb.exists()) {
-        (false, false) => return Ok(Vec::new()),
+        (false, false) => return Ok((Vec::new(), Vec::new())),
         (true, true) => {}
         _ => return Err("only one of the folders has gauges.csv".into()),
     }
@@ -126,22 +129,51 @@ fn gauges(a: &Run, b: &Run, dp: f64, th: &Thresholds) -> Result<Vec<Row>, String
         ));
     }
     let (time_a, time_b) = (ta.column(0), tb.column(0));
-    Ok((1..ta.header.len())
-        .map(|c| {
-            let name = ta.header[c].clone();
-            let d = compare_series(
-                (&time_a, &ta.column(c)),
-                (&time_b, &tb.column(c)),
-                floor_for(&name, dp),
-            );
-            let within = d.nrmse <= th.series_nrmse && d.pearson.is_none_or(|r| r >= th.pearson);
-            Row {
-                name,
-                difference: d,
-                within,
-            }
-        })
-        .collect())
+    let mut rows = Vec::new();
+    let mut panels = Vec::new();
+    for c in 1..ta.header.len() {
+        let name = ta.header[c].clone();
+        let (ya, yb) = (ta.column(c), tb.column(c));
+        let d = compare_series((&time_a, &ya), (&time_b, &yb), floor_for(&name, dp));
+        let within = d.nrmse <= th.series_nrmse && d.pearson.is_none_or(|r| r >= th.pearson);
+        let unit = name
+            .rsplit_once('[')
+            .map_or("", |(_, u)| u.trim_end_matches(']'));
+        let mut b_line = Series::line(
+            "B",
+            time_b.iter().copied().zip(yb.iter().copied()).collect(),
+        );
+        b_line.mark = Mark::Dashed;
+        panels.push(Panel {
+            title: name.clone(),
+            x: "time [s]".into(),
+            y: unit.to_string(),
+            series: vec![
+                Series::line(
+                    "A",
+                    time_a.iter().copied().zip(ya.iter().copied()).collect(),
+                ),
+                b_line,
+            ],
+        });
+        let diff = time_a
+            .iter()
+            .zip(&ya)
+            .map(|(&t, &y)| (t, series::interpolate(&time_b, &yb, t) - y))
+            .collect();
+        panels.push(Panel {
+            title: format!("B - A: {name}"),
+            x: "time [s]".into(),
+            y: unit.to_string(),
+            series: vec![Series::line("", diff)],
+        });
+        rows.push(Row {
+            name,
+            difference: d,
+            within,
+        });
+    }
+    Ok((rows, panels))
 }
 
 /// profiles.csv: per (profile, requested time), the surfaces at the same points.
@@ -262,7 +294,7 @@ fn compare_runs(a: &Path, b: &Path, out: Option<&Path>, th: Thresholds) -> Resul
         ));
     }
     let dp = ra.spacing.max(rb.spacing);
-    let gauge_rows = gauges(&ra, &rb, dp, &th)?;
+    let (gauge_rows, panels) = gauges(&ra, &rb, dp, &th)?;
     let profile_rows = profiles(&ra, &rb, dp, &th)?;
     let fields = snapshot(&ra, &rb, dp)?;
     println!(
@@ -351,6 +383,11 @@ fn compare_runs(a: &Path, b: &Path, out: Option<&Path>, th: Thresholds) -> Resul
         within,
     };
     let dir = out.unwrap_or(b);
+    if !panels.is_empty() {
+        let png = dir.join("compare.png");
+        crate::plot::chart::panels(&png, &panels, 1, (1000, 240))?;
+        println!("written: {}", png.display());
+    }
     let path = dir.join("compare.json");
     let text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
     slidewave_core::io::atomic::write_string_atomic(&path, &text)
