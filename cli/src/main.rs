@@ -3,6 +3,7 @@
 
 mod bench;
 mod compare;
+mod convergence;
 mod examples;
 mod output_dir;
 mod plot;
@@ -33,7 +34,7 @@ pub enum Precision {
     name = "slidewave",
     version,
     about = "Weakly-compressible SPH for submarine landslides and the waves they raise",
-    after_help = "Examples:\n  slidewave check scenarios/dam-break-2d.sw\n  slidewave run scenarios/dam-break-2d.sw --out out/dam-break\n  slidewave run scenarios/dam-break-2d.sw --out out/dam-break --overwrite --checkpoint-every 0.1\n  slidewave resume out/dam-break\n  slidewave compare out/dam-break out/dam-break-f32\n  slidewave run scenarios/site-transect-2d.sw --precision f32 --spacing 0.02\n  slidewave example hydrostatic-2d --until 1.0\n  slidewave bench --spacings 0.02,0.01 --threads 1,2\n  slidewave study viscosity scenarios/rzadkiewicz-1997-sand.sw --spacing 0.04 --max-viscosity 1e5\n\nExit codes: 0 ok, 1 the run failed, 2 bad input, 130/143 stopped by SIGINT/SIGTERM (last snapshot, a checkpoint and run.json written; `slidewave resume` continues)."
+    after_help = "Examples:\n  slidewave check scenarios/dam-break-2d.sw\n  slidewave run scenarios/dam-break-2d.sw --out out/dam-break\n  slidewave run scenarios/dam-break-2d.sw --out out/dam-break --overwrite --checkpoint-every 0.1\n  slidewave resume out/dam-break\n  slidewave compare out/dam-break out/dam-break-f32\n  slidewave run scenarios/site-transect-2d.sw --precision f32 --spacing 0.02\n  slidewave example hydrostatic-2d --until 1.0\n  slidewave bench --spacings 0.02,0.01 --threads 1,2\n  slidewave study viscosity scenarios/rzadkiewicz-1997-sand.sw --spacing 0.04 --max-viscosity 1e5\n  slidewave study convergence scenarios/dam-break-2d.sw --spacings 0.08,0.04,0.02 --until 0.5\n\nExit codes: 0 ok, 1 the run failed, 2 bad input, 130/143 stopped by SIGINT/SIGTERM (last snapshot, a checkpoint and run.json written; `slidewave resume` continues)."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -284,7 +285,7 @@ enum Command {
     /// A's range, or over the resolution when that is larger), Pearson's r and the lag of best
     /// correlation; velocity, pressure and free surface on the last common snapshot (matched
     /// by particle id, else on a grid of cells two spacings wide); a verdict. Writes
-    /// compare.json. Exit 0 within the thresholds, 1 not, 2 bad input.
+    /// compare.json and compare.png. Exit 0 within the thresholds, 1 not, 2 bad input.
     Compare {
         /// The reference run's output folder.
         a: PathBuf,
@@ -319,12 +320,20 @@ enum Command {
         #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u32).range(300..=8000))]
         width: u32,
     },
-    /// Studies: `viscosity` runs a scenario with explicit and with implicit viscosity at the
-    /// same eta_max and prints run time, steps, slide front and largest wave at --at times.
+    /// Studies: `viscosity` (explicit against implicit viscosity) and `convergence` (speed
+    /// against error over spacings and precisions).
     Study {
-        /// What to study.
-        #[arg(value_enum)]
+        #[command(subcommand)]
         what: StudyKind,
+    },
+}
+
+/// The studies `slidewave study` runs.
+#[derive(Subcommand, Debug)]
+enum StudyKind {
+    /// Runs a scenario with explicit and with implicit viscosity at the same eta_max and
+    /// prints run time, steps, slide front and largest wave at --at times.
+    Viscosity {
         /// Scenario file (.sw).
         file: PathBuf,
         /// Times (s) at which to measure, increasing; the last is the end.
@@ -348,6 +357,28 @@ enum Command {
         )]
         solvers: Vec<SolverKind>,
     },
+    /// Runs the scenario at each spacing and precision (each run its own `slidewave run`
+    /// into OUT/runs) and writes study.csv, study.json and study.png: per run the wall time,
+    /// particle-steps, particle-steps/s, peak memory and the error at the gauges against the
+    /// finest f64 run (mean NRMSE, Pearson, crest, trough and arrival error), the observed
+    /// order of convergence, and the chart of error against wall time.
+    Convergence {
+        /// Scenario file (.sw); it needs gauges.
+        file: PathBuf,
+        /// Spacings in m (default: four, two and one times the file's).
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+        spacings: Vec<f64>,
+        /// Precisions.
+        #[arg(long, value_enum, value_delimiter = ',', default_value = "f32,f64")]
+        precisions: Vec<Precision>,
+        #[command(flatten)]
+        threads: ThreadsArg,
+        #[command(flatten)]
+        until: UntilArg,
+        /// Output folder.
+        #[arg(long, default_value = "study")]
+        out: PathBuf,
+    },
 }
 
 /// Time integration of the viscous term, for `study viscosity`.
@@ -357,13 +388,6 @@ pub enum SolverKind {
     Implicit,
     /// In the momentum sum, under the viscous dt limit.
     Explicit,
-}
-
-/// The studies `slidewave study` runs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum StudyKind {
-    /// Explicit against implicit viscosity.
-    Viscosity,
 }
 
 /// `--plot`: the pictures of a run that completed (`code` 0), else `code` unchanged.
@@ -514,14 +538,60 @@ fn main() -> ExitCode {
             compare::compare(&a, &b, out.as_deref(), th)
         }
         Command::Study {
-            what: StudyKind::Viscosity,
-            file,
-            at,
-            max_viscosity,
-            spacing,
-            precision,
-            threads,
-            solvers,
+            what:
+                StudyKind::Convergence {
+                    file,
+                    spacings,
+                    precisions,
+                    threads,
+                    until,
+                    out,
+                },
+        } => {
+            if spacings.iter().any(|dp| !(dp.is_finite() && *dp > 0.0)) {
+                eprintln!("error: --spacings must be positive numbers of metres");
+                return ExitCode::from(2);
+            }
+            let (until, threads) = match (until.get(), threads.get()) {
+                (Ok(t), Ok(n)) => (t, n),
+                (Err(code), _) | (_, Err(code)) => return code,
+            };
+            let inputs = scenario_cmd::Inputs {
+                file: file.clone(),
+                spacing: None,
+                max_particles: slidewave_core::scene::Numerics::default().max_particles,
+            };
+            let (scenario, _) = match scenario_cmd::load(&inputs) {
+                Ok(s) => s,
+                Err(code) => return code,
+            };
+            let settings = convergence::Settings {
+                file: &file,
+                spacings,
+                precisions: precisions
+                    .iter()
+                    .map(|p| match p {
+                        Precision::F32 => "f32".to_string(),
+                        Precision::F64 => "f64".to_string(),
+                    })
+                    .collect(),
+                threads,
+                until,
+                out: &out,
+            };
+            convergence::study(&settings, scenario.scene.spacing)
+        }
+        Command::Study {
+            what:
+                StudyKind::Viscosity {
+                    file,
+                    at,
+                    max_viscosity,
+                    spacing,
+                    precision,
+                    threads,
+                    solvers,
+                },
         } => {
             let inputs = scenario_cmd::Inputs {
                 file,

@@ -227,13 +227,26 @@ fn check_says_what_the_scene_sets() {
     );
     let help = bin().arg("--help").output().expect("runs");
     let help = String::from_utf8_lossy(&help.stdout);
-    for cmd in ["run", "check", "example", "bench", "study"] {
-        assert!(help.contains(cmd), "{help}");
-    }
-    assert!(
-        !help.contains("compare"),
-        "--help names a command that does not exist:\n{help}"
+    // Every command --help lists is one that runs (`help` itself aside).
+    let listed: Vec<&str> = help
+        .lines()
+        .skip_while(|l| !l.starts_with("Commands:"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|c| *c != "help")
+        .collect();
+    assert_eq!(
+        listed,
+        [
+            "run", "resume", "check", "example", "bench", "compare", "plot", "study"
+        ],
+        "{help}"
     );
+    for cmd in &listed {
+        let sub = bin().args([cmd, "--help"]).output().expect("runs");
+        assert_eq!(sub.status.code(), Some(0), "{cmd} --help");
+    }
     let _ = std::fs::remove_dir_all(&d);
 }
 

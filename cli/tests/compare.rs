@@ -168,3 +168,76 @@ fn compare_reports_differences_with_a_verdict() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("different scenarios"));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// `study convergence` of a tiny dam break: study.csv has its columns, one row per run, and
+/// the f64 error falls as the spacing is halved; study.png decodes at its size.
+#[test]
+fn the_convergence_study_of_a_tiny_case() {
+    let d = tmp("study");
+    let scenario = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../scenarios")
+        .join("dam-break-2d.sw");
+    let out = bin()
+        .args(["study", "convergence"])
+        .arg(&scenario)
+        .args(["--spacings", "0.1,0.05,0.025", "--until", "0.3", "--out"])
+        .arg(&d)
+        .output()
+        .expect("runs");
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("observed order of convergence, f64"),
+        "{text}"
+    );
+    let csv = std::fs::read_to_string(d.join("study.csv")).expect("study.csv");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    for want in [
+        "spacing [m]",
+        "precision",
+        "wall [s]",
+        "particle-steps",
+        "particle-steps/s",
+        "peak memory [MB]",
+        "error (mean gauge NRMSE)",
+        "pearson",
+        "crest error",
+        "trough error",
+        "arrival error [s]",
+        "status",
+    ] {
+        assert!(header.contains(&want), "{want} missing from {header:?}");
+    }
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 6, "three spacings in two precisions");
+    let col = |name: &str| header.iter().position(|h| *h == name).expect("column");
+    let (e, p, s) = (
+        col("error (mean gauge NRMSE)"),
+        col("precision"),
+        col("spacing [m]"),
+    );
+    let f64_errors: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r[p] == "f64" && !r[e].is_empty())
+        .map(|r| (r[s].parse().expect("dp"), r[e].parse().expect("error")))
+        .collect();
+    println!("f64 errors against the dp 0.025 m run: {f64_errors:?}");
+    assert_eq!(f64_errors.len(), 2, "the finest f64 run is the reference");
+    assert!(f64_errors[0].0 > f64_errors[1].0);
+    assert!(
+        f64_errors[0].1 > f64_errors[1].1,
+        "the error falls with the spacing"
+    );
+    let file = std::fs::File::open(d.join("study.png")).expect("study.png");
+    let reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .expect("a PNG");
+    assert_eq!((reader.info().width, reader.info().height), (900, 600));
+    let _ = std::fs::remove_dir_all(&d);
+}
