@@ -62,3 +62,56 @@ pub fn prepare(out: &Path, overwrite: bool) -> Result<(), ExitCode> {
     }
     Ok(())
 }
+
+/// What `compare` and `plot` read from an output folder's run.json.
+#[derive(Clone, Debug)]
+pub struct RunSummary {
+    /// The folder.
+    pub dir: std::path::PathBuf,
+    /// Scene name.
+    pub scene: String,
+    /// Particle spacing (m).
+    pub spacing: f64,
+    /// 2 or 3.
+    pub dimension: usize,
+    /// "f32" or "f64".
+    pub precision: String,
+    /// Material names in index order (run.json's exclusion account lists them all).
+    pub materials: Vec<String>,
+}
+
+impl RunSummary {
+    /// Reads `dir/run.json`; an error that says the folder is not an output folder when it
+    /// has none, or which field is missing.
+    pub fn read(dir: &Path) -> Result<RunSummary, String> {
+        let path = dir.join("run.json");
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            format!(
+                "{} is not a slidewave output folder (cannot read its run.json: {e})",
+                dir.display()
+            )
+        })?;
+        let v: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let field = |k: &str| {
+            v.get(k)
+                .cloned()
+                .ok_or_else(|| format!("{} has no `{k}`", path.display()))
+        };
+        Ok(RunSummary {
+            dir: dir.to_path_buf(),
+            scene: field("scene")?.as_str().unwrap_or("run").to_string(),
+            spacing: field("spacing")?.as_f64().unwrap_or(0.0),
+            dimension: field("dimension")?.as_u64().unwrap_or(2) as usize,
+            precision: field("precision")?.as_str().unwrap_or_default().to_string(),
+            materials: v["excluded"]["materials"]
+                .as_array()
+                .map(|m| {
+                    m.iter()
+                        .map(|x| x["material"].as_str().unwrap_or("?").to_string())
+                        .collect()
+                })
+                .unwrap_or_default(),
+        })
+    }
+}

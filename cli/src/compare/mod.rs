@@ -17,7 +17,7 @@ use crate::plot::chart::{Mark, Panel, Series};
 use fields::{FieldDifferences, compare_fields, last_common, pvd_entries};
 use serde::Serialize;
 use series::{Difference, Table, compare_series, difference};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 
 const G: f64 = 9.81;
@@ -65,38 +65,7 @@ struct ThresholdsJson {
     field_nrmse: f64,
 }
 
-/// The parts of a run.json that `compare` needs.
-struct Run {
-    dir: PathBuf,
-    scene: String,
-    spacing: f64,
-    dimension: usize,
-    precision: String,
-}
-
-fn run_of(dir: &Path) -> Result<Run, String> {
-    let path = dir.join("run.json");
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        format!(
-            "{} is not a slidewave output folder (cannot read its run.json: {e})",
-            dir.display()
-        )
-    })?;
-    let v: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-    let field = |k: &str| {
-        v.get(k)
-            .cloned()
-            .ok_or_else(|| format!("{} has no `{k}`", path.display()))
-    };
-    Ok(Run {
-        dir: dir.to_path_buf(),
-        scene: field("scene")?.as_str().unwrap_or_default().to_string(),
-        spacing: field("spacing")?.as_f64().unwrap_or(0.0),
-        dimension: field("dimension")?.as_u64().unwrap_or(0) as usize,
-        precision: field("precision")?.as_str().unwrap_or_default().to_string(),
-    })
-}
+use crate::output_dir::RunSummary as Run;
 
 /// The resolution floor of a column from the unit in its header.
 fn floor_for(header: &str, dp: f64) -> f64 {
@@ -281,7 +250,7 @@ pub fn compare(a: &Path, b: &Path, out: Option<&Path>, th: Thresholds) -> ExitCo
 }
 
 fn compare_runs(a: &Path, b: &Path, out: Option<&Path>, th: Thresholds) -> Result<bool, String> {
-    let (ra, rb) = (run_of(a)?, run_of(b)?);
+    let (ra, rb) = (Run::read(a)?, Run::read(b)?);
     if ra.scene != rb.scene || ra.dimension != rb.dimension {
         return Err(format!(
             "different scenarios: {} ran '{}' ({}D), {} ran '{}' ({}D)",

@@ -5,6 +5,7 @@
 
 use plotters::chart::SeriesAnno;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::register_font;
 use std::path::Path;
@@ -206,15 +207,25 @@ fn draw_panel(area: &DrawingArea<BitMapBackend<'_>, Shift>, p: &Panel) -> Result
         .filter(|s| s.points.iter().any(|q| q.0.is_finite() && q.1.is_finite()))
         .count();
     if drawn > 0 && (p.series.len() > 1 || p.series.iter().any(|s| !s.name.is_empty())) {
-        chart
-            .configure_series_labels()
-            .label_font((FONT, 12))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(err)?;
+        legend_box(&mut chart)?;
     }
     Ok(())
+}
+
+/// The legend of a chart's labelled series, in a framed box.
+fn legend_box<'a, 'b>(
+    chart: &mut ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+) -> Result<(), String>
+where
+    'b: 'a,
+{
+    chart
+        .configure_series_labels()
+        .label_font((FONT, 12))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)
 }
 
 /// Draws `panels` in a grid of `columns` into a PNG of `width` pixels, each panel `height`
@@ -279,13 +290,7 @@ pub fn cloud(path: &Path, c: &Cloud, width: u32) -> Result<(), String> {
             .legend(move |(x, y)| Circle::new((x + 10, y), 5, rgb.filled()));
     }
     if !c.legend.is_empty() {
-        chart
-            .configure_series_labels()
-            .label_font((FONT, 12))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(err)?;
+        legend_box(&mut chart)?;
     }
     root.present().map_err(err)
 }

@@ -41,39 +41,7 @@ impl Default for Options {
     }
 }
 
-/// A run's run.json fields the pictures need.
-struct RunInfo {
-    scene: String,
-    dimension: usize,
-    spacing: f64,
-    /// Material names in index order (from run.json's exclusion account).
-    materials: Vec<String>,
-}
-
-fn info(dir: &Path) -> Result<RunInfo, String> {
-    let path = dir.join("run.json");
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        format!(
-            "{} is not a slidewave output folder (cannot read its run.json: {e})",
-            dir.display()
-        )
-    })?;
-    let v: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-    Ok(RunInfo {
-        scene: v["scene"].as_str().unwrap_or("run").to_string(),
-        dimension: v["dimension"].as_u64().unwrap_or(2) as usize,
-        spacing: v["spacing"].as_f64().unwrap_or(0.0),
-        materials: v["excluded"]["materials"]
-            .as_array()
-            .map(|m| {
-                m.iter()
-                    .map(|x| x["material"].as_str().unwrap_or("?").to_string())
-                    .collect()
-            })
-            .unwrap_or_default(),
-    })
-}
+use crate::output_dir::RunSummary as RunInfo;
 
 /// The unit in a header's brackets, for an axis name.
 fn unit(header: &str) -> &str {
@@ -325,7 +293,7 @@ fn bounds(values: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
 
 /// Draws every picture of the run in `dir` into `dir/plots`; returns the files written.
 pub fn plot(dir: &Path, o: &Options) -> Result<Vec<PathBuf>, String> {
-    let run = info(dir)?;
+    let run = RunInfo::read(dir)?;
     let out = dir.join("plots");
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let mut written = gauge_pictures(dir, &out, o)?;
@@ -337,7 +305,7 @@ pub fn plot(dir: &Path, o: &Options) -> Result<Vec<PathBuf>, String> {
 /// `slidewave plot DIR`: exit 0, 1 when a picture could not be drawn, 2 when DIR is not an
 /// output folder.
 pub fn command(dir: &Path, o: &Options) -> ExitCode {
-    if let Err(e) = info(dir) {
+    if let Err(e) = RunInfo::read(dir) {
         eprintln!("error: {e}");
         return ExitCode::from(2);
     }
