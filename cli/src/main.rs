@@ -565,6 +565,13 @@ fn main() -> ExitCode {
                 Ok(s) => s,
                 Err(code) => return code,
             };
+            if scenario.scene.output.gauges.is_empty() {
+                eprintln!(
+                    "error: the study measures each run at the scenario's gauges, and {} has none\n  hint: add one, e.g. `gauge surface at x = 2 m`",
+                    file.display()
+                );
+                return ExitCode::from(2);
+            }
             let settings = convergence::Settings {
                 file: &file,
                 spacings,

@@ -162,7 +162,7 @@ pub fn resume(dir: &Path, threads: Option<usize>, quiet: bool) -> ExitCode {
     let threads = threads.unwrap_or(job.threads);
     if !quiet {
         eprintln!(
-            "resuming {} from {} at t = {} s (step {})",
+            "resuming {} from {} at t = {:.6} s (step {})",
             loaded.header.scene,
             loaded.path.display(),
             loaded.header.time,

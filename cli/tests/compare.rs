@@ -241,3 +241,26 @@ fn the_convergence_study_of_a_tiny_case() {
     assert_eq!((reader.info().width, reader.info().height), (900, 600));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A study needs gauges to measure: a scenario without any is refused before anything runs.
+#[test]
+fn a_study_of_a_scenario_without_gauges_is_refused() {
+    let d = tmp("no-gauges");
+    let f = d.join("plain.sw");
+    std::fs::write(
+        &f,
+        "dimension 2\nspacing 0.05 m\nduration 0.1 s\ndomain (0, 0) (1, 1) walls left right bottom\nwater level 0.5 m\n",
+    )
+    .expect("write");
+    let out = bin()
+        .args(["study", "convergence"])
+        .arg(&f)
+        .arg("--out")
+        .arg(d.join("study"))
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("has none"));
+    assert!(!d.join("study").exists(), "nothing was run");
+    let _ = std::fs::remove_dir_all(&d);
+}

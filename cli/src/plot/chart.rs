@@ -150,10 +150,12 @@ fn draw_panel(area: &DrawingArea<BitMapBackend<'_>, Shift>, p: &Panel) -> Result
     for (k, s) in p.series.iter().enumerate() {
         let c = colour(k);
         let name = s.name.clone();
+        // The legend's line has the series' width: 1 for a dashed record, 2 otherwise.
+        let width = if s.mark == Mark::Dashed { 1 } else { 2 };
         // The legend entry goes with the first part drawn of a series, and only one.
         let legend = move |a: &mut SeriesAnno<'_, BitMapBackend<'_>>| {
             a.label(name.clone()).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(width))
             });
         };
         match s.mark {
