@@ -507,3 +507,33 @@ fn bench_compares_with_a_stored_bench_and_with_another_build() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read the baseline"));
 }
+
+/// `gauge front`: a column of gauges.csv that starts at the column's width (its front is the
+/// largest x plus half a spacing) and moves out as the column collapses.
+#[test]
+fn the_front_gauge_follows_the_surge() {
+    let d = tmp("front");
+    let f = d.join("front.sw");
+    std::fs::write(
+        &f,
+        "dimension 2\nspacing 0.05 m\nduration 0.3 s\ndomain (0, 0) (2, 1.2) walls left right bottom\nmaterial water { newtonian density 1000 kg/m3 viscosity 1e-3 Pa.s }\nregion water box (0, 0) (0.5 m, 1 m)\ngauge front\noutput gauges every 0.05 s\n",
+    )
+    .expect("write");
+    let out = bin()
+        .args(["run".as_ref(), f.as_os_str(), "--out".as_ref()])
+        .arg(d.join("o"))
+        .arg("--quiet")
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    let csv = std::fs::read_to_string(d.join("o/gauges.csv")).expect("gauges.csv");
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("time [s],front x [m]"));
+    let front: Vec<f64> = lines
+        .map(|l| l.split(',').nth(1).expect("field").parse().expect("number"))
+        .collect();
+    assert!((front[0] - 0.5).abs() < 1e-12, "{front:?}");
+    assert!(front.windows(2).all(|w| w[1] >= w[0]), "{front:?}");
+    assert!(front[front.len() - 1] > 1.0, "{front:?}");
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -329,6 +329,10 @@ pub enum Gauge {
     /// A rigid body's centre of mass (m), its velocity (m/s) and its displacement along its
     /// path (m), by index into [`Scene::bodies`].
     Track(usize),
+    /// The surge front along x (m): the largest x of any fluid particle plus half a spacing
+    /// (its extent), so that a column of width a starts with its front at a (Martin & Moyce
+    /// 1952 measure the dam-break surge this way).
+    Front,
 }
 
 /// A free-surface profile along x at given times.
@@ -860,6 +864,7 @@ impl Scene {
             match g {
                 Gauge::Surface(p) => finite_vec("surface gauge position", p, dim - 1)?,
                 Gauge::Pressure(p) => finite_vec("pressure gauge position", p, dim)?,
+                Gauge::Front => {}
                 Gauge::Track(b) => {
                     if *b >= self.bodies.len() {
                         return Err(SceneError::NoSuchBody {

@@ -33,6 +33,7 @@ fn friendly(rule: &Rule) -> String {
         Rule::material_kind => "newtonian, bingham or rigid".into(),
         Rule::side => "a side (left, right, bottom, top, front, back)".into(),
         Rule::gauge_kind => "surface or pressure".into(),
+        Rule::front_gauge => "front".into(),
         Rule::output_kind => "vtk, gauges or checkpoint".into(),
         Rule::add | Rule::sub | Rule::mul | Rule::div | Rule::pow => "an operator".into(),
         r if format!("{r:?}").ends_with("_st") => {

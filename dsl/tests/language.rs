@@ -88,7 +88,7 @@ fn units_lets_and_functions() {
 #[test]
 fn shapes_materials_gauges_profiles() {
     let s = ok(&format!(
-        "{BASE}material mud {{ newtonian density 1.6e3 kg/m3 viscosity 2 Pa.s }}\nregion mud triangle (0.1, 0.1) (1, 0.1) (0.1, 1)\nregion mud circle (2, 1) radius 20 cm\nslide mud polygon (3, 0.1) (3.5, 0.1) (3.5, 0.6) (3, 0.6)\nwater level 2 m\ngauge surface at x = 1.5 m\ngauge pressure at (2 m, 0.5 m)\nprofile surface from x = 0.5 m to 3.5 m points 40 at t = 0.5 s, 1 s\noutput vtk every 0.1 s\noutput checkpoint every 30 s\nset cfl 0.2\nset wall_model repulsive\nkernel cubic\nsmoothing 1.3\nprecision f32\n"
+        "{BASE}material mud {{ newtonian density 1.6e3 kg/m3 viscosity 2 Pa.s }}\nregion mud triangle (0.1, 0.1) (1, 0.1) (0.1, 1)\nregion mud circle (2, 1) radius 20 cm\nslide mud polygon (3, 0.1) (3.5, 0.1) (3.5, 0.6) (3, 0.6)\nwater level 2 m\ngauge surface at x = 1.5 m\ngauge pressure at (2 m, 0.5 m)\ngauge front\nprofile surface from x = 0.5 m to 3.5 m points 40 at t = 0.5 s, 1 s\noutput vtk every 0.1 s\noutput checkpoint every 30 s\nset cfl 0.2\nset wall_model repulsive\nkernel cubic\nsmoothing 1.3\nprecision f32\n"
     ));
     let sc = &s.scene;
     assert_eq!(sc.fluids.len(), 2);
@@ -103,7 +103,11 @@ fn shapes_materials_gauges_profiles() {
     );
     assert_eq!(
         sc.output.gauges,
-        vec![Gauge::Surface(vec![1.5]), Gauge::Pressure(vec![2.0, 0.5])]
+        vec![
+            Gauge::Surface(vec![1.5]),
+            Gauge::Pressure(vec![2.0, 0.5]),
+            Gauge::Front
+        ]
     );
     assert_eq!(sc.output.profiles[0].times, vec![0.5, 1.0]);
     assert_eq!(sc.output.vtk_every, Some(0.1));

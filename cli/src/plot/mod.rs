@@ -51,7 +51,9 @@ fn unit(header: &str) -> &str {
 }
 
 fn is_gauge(header: &str) -> bool {
-    header.starts_with("surface at") || header.starts_with("pressure at")
+    header.starts_with("surface at")
+        || header.starts_with("pressure at")
+        || header.starts_with("front x")
 }
 
 /// gauges.png and tracks.png from gauges.csv.

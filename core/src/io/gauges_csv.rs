@@ -64,6 +64,7 @@ impl GaugeWriter {
                 Gauge::Pressure(at) => {
                     header.push(format!("pressure at ({}) m [Pa]", fmt_point(at)))
                 }
+                Gauge::Front => header.push("front x [m]".into()),
                 Gauge::Track(b) => {
                     let name = bodies.get(*b).map_or("body", |n| n.as_str());
                     for a in axes {
@@ -106,6 +107,7 @@ impl GaugeWriter {
             match g {
                 Gauge::Surface(at) => row.push(csv_value(surface_elevation(sim, at))),
                 Gauge::Pressure(at) => row.push(csv_value(pressure_at(sim, at))),
+                Gauge::Front => row.push(csv_value(sim.front())),
                 Gauge::Track(b) => match sim.bodies.get(*b) {
                     Some(body) => {
                         for d in 0..D {

@@ -1,4 +1,5 @@
-//! Gauges and profiles: the `gauge` statements (surface and pressure, inside the domain)
+//! Gauges and profiles: the `gauge` statements (surface and pressure, inside the domain;
+//! `gauge front`, the surge front along x)
 //! and the `profile` statements (a surface line over x at chosen times), read once the
 //! dimension and the domain are known.
 
@@ -23,8 +24,16 @@ pub(super) fn gauges(
     for st in st.gauge_stmts.iter().cloned() {
         let sp = span(&st);
         let mut it = st.kids();
-        let kind = it
-            .next()
+        let first = it.next();
+        if first
+            .as_ref()
+            .is_some_and(|k| k.as_rule() == Rule::front_gauge)
+        {
+            spans.push(sp.clone());
+            out.push(Gauge::Front);
+            continue;
+        }
+        let kind = first
             .map(|k| k.as_str().trim().to_string())
             .unwrap_or_default();
         let at = it
