@@ -11,7 +11,7 @@ use crate::io::profiles_csv::ProfileWriter;
 use crate::io::run_json::{CheckpointReport, RunReport, report, to_json};
 use crate::io::snapshots::{Snapshots, write_wall_snapshot};
 use crate::real::Real;
-use crate::scene::{Gauge, Profile, Scene};
+use crate::scene::{Gauge, Profile, Reference, Scene};
 use crate::sim::Simulation;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -45,6 +45,8 @@ pub struct RunOptions {
     /// The runner's position in the checkpoint the simulation was restored from: the run
     /// goes on from there, appending to the output folder's files.
     pub resume: Option<RunPosition>,
+    /// The scene's laboratory record, copied into run.json for `plot` and `compare`.
+    pub reference: Option<Reference>,
 }
 
 /// When and with what a run writes checkpoints (`checkpoint`).
@@ -72,6 +74,7 @@ impl RunOptions {
             stop: None,
             checkpoint: None,
             resume: None,
+            reference: scene.output.reference.clone(),
         }
     }
 
@@ -88,6 +91,7 @@ impl RunOptions {
             stop: None,
             checkpoint: None,
             resume: None,
+            reference: None,
         }
     }
 }
@@ -403,6 +407,7 @@ fn run_in_pool<T: Real, const D: usize>(
             }
             let mut rep = report(sim, threads, wall(&start), count, status);
             ckpts.fill(&mut rep);
+            rep.reference = opts.reference.clone();
             if let Some(dir) = &opts.out_dir {
                 let path = dir.join("run.json");
                 write_string_atomic(&path, &to_json(&rep))
@@ -555,6 +560,7 @@ fn close<T: Real, const D: usize>(
     }
     let mut rep = report(sim, threads, wall, count, status);
     ckpts.fill(&mut rep);
+    rep.reference = opts.reference.clone();
     if let Some(dir) = &opts.out_dir {
         let path = dir.join("run.json");
         write_string_atomic(&path, &to_json(&rep)).map_err(output_error(&path, sim.time))?;

@@ -317,6 +317,49 @@ pub struct OutputSettings {
     pub gauges: Vec<Gauge>,
     /// Free-surface profiles, written to profiles.csv.
     pub profiles: Vec<Profile>,
+    /// A laboratory record the gauges are compared with (`study`, `plot`).
+    #[serde(default)]
+    pub reference: Option<Reference>,
+}
+
+/// A laboratory record of some of the gauges: a table of numbers (one column of time, one
+/// per gauge) that `study convergence` measures the runs against and `plot` draws beside
+/// them. A record value v at record time t stands for the gauge value
+/// `v * value_scale + value_shift` at simulated time `t * time_scale + time_shift`, so that
+/// records in other units (mm, cm) or non-dimensional ones (Martin & Moyce's
+/// T = t sqrt(2g/a), Z = z/a) compare with the run as they were published.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Reference {
+    /// The file as the scenario names it.
+    pub file: String,
+    /// Where it was found when the scenario was compiled (None: not found; the study then
+    /// measures against its finest run).
+    pub path: Option<String>,
+    /// The column of time (1-based).
+    pub time_column: usize,
+    /// Seconds per record time unit.
+    pub time_scale: f64,
+    /// Seconds added to the scaled record time.
+    pub time_shift: f64,
+    /// The compared window of simulated time (s): record rows outside it are left out.
+    pub window: [Option<f64>; 2],
+    /// The gauges it has, each with its record column.
+    pub gauges: Vec<RecordColumn>,
+    /// Gauge units (SI) per record unit.
+    pub value_scale: f64,
+    /// Added to the scaled record value (SI).
+    pub value_shift: f64,
+}
+
+/// A gauge of a [`Reference`] and where its values are.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RecordColumn {
+    /// Index into [`OutputSettings::gauges`].
+    pub gauge: usize,
+    /// Its column in gauges.csv (0 is time; [`crate::io::gauges_csv::column_of`]).
+    pub csv: usize,
+    /// Its column in the record (1-based).
+    pub record: usize,
 }
 
 /// A time-series gauge.
@@ -872,6 +915,35 @@ impl Scene {
                             count: self.bodies.len(),
                         });
                     }
+                }
+            }
+        }
+        if let Some(r) = &o.reference {
+            finite_vec(
+                "reference scales and shifts",
+                &[r.time_scale, r.time_shift, r.value_scale, r.value_shift],
+                4,
+            )?;
+            if r.time_scale <= 0.0 || r.value_scale == 0.0 {
+                return Err(SceneError::NotPositive {
+                    what: "the reference's time scale (and its value scale must not be 0)".into(),
+                    value: r.time_scale,
+                });
+            }
+            for c in &r.gauges {
+                let gauge = o.gauges.get(c.gauge);
+                if c.record == 0
+                    || r.time_column == 0
+                    || !matches!(gauge, Some(k) if !matches!(k, Gauge::Track(_)))
+                    || c.csv != crate::io::gauges_csv::column_of(&o.gauges, c.gauge, dim)
+                {
+                    return Err(SceneError::NotPositive {
+                        what: format!(
+                            "reference column {} for gauge {}: columns count from 1 and go with a surface, pressure or front gauge at its gauges.csv column",
+                            c.record, c.gauge
+                        ),
+                        value: c.record as f64,
+                    });
                 }
             }
         }

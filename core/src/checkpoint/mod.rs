@@ -178,9 +178,17 @@ fn decode_position(d: &mut Decoder<'_>) -> Result<RunPosition, CheckpointError> 
 
 /// A fingerprint of a scene: the 64-bit FNV-1a hash of its JSON form, which lists every
 /// setting, material, shape, gauge and the bathymetry's numbers. Two scenes with the same
-/// fingerprint build the same simulation.
+/// fingerprint build the same simulation. The laboratory record a scene names is left out:
+/// it changes no step, and where it was found depends on the machine (`SLIDEWAVE_DATA`).
 pub fn fingerprint(scene: &Scene) -> u64 {
-    let text = serde_json::to_string(scene).unwrap_or_default();
+    let text = if scene.output.reference.is_some() {
+        let mut plain = scene.clone();
+        plain.output.reference = None;
+        serde_json::to_string(&plain)
+    } else {
+        serde_json::to_string(scene)
+    }
+    .unwrap_or_default();
     fnv1a(text.as_bytes())
 }
 

@@ -23,6 +23,18 @@ fn fmt_point(p: &[f64]) -> String {
         .join(";")
 }
 
+/// The gauges.csv column (0 is time) of the first value of gauge `k`: a track has 2D + 1
+/// columns (centre, velocity, displacement), every other gauge one.
+pub fn column_of(gauges: &[Gauge], k: usize, dim: usize) -> usize {
+    1 + gauges[..k.min(gauges.len())]
+        .iter()
+        .map(|g| match g {
+            Gauge::Track(_) => 2 * dim + 1,
+            _ => 1,
+        })
+        .sum::<usize>()
+}
+
 /// A CSV field: the value in scientific notation, empty when it is not finite (a dry gauge).
 pub(crate) fn csv_value(v: f64) -> String {
     if v.is_finite() {
@@ -77,6 +89,7 @@ impl GaugeWriter {
                 }
             }
         }
+        debug_assert_eq!(header.len(), column_of(gauges, gauges.len(), dim));
         writeln!(file, "{}", header.join(","))?;
         Ok(GaugeWriter {
             file,

@@ -78,6 +78,8 @@ pub struct RunReport {
     pub excluded: ExclusionReport,
     /// Checkpoints written, their cost, and where the run was resumed.
     pub checkpoints: CheckpointReport,
+    /// The scene's laboratory record, when it names one.
+    pub reference: Option<crate::scene::Reference>,
     /// "completed" or the failure message.
     pub status: String,
 }
@@ -150,6 +152,7 @@ pub fn report<T: Real, const D: usize>(
         snapshots,
         excluded: sim.exclusions.report(&sim.params.material_names),
         checkpoints: CheckpointReport::default(),
+        reference: None,
         status,
     }
 }
