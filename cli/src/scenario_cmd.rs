@@ -57,6 +57,11 @@ pub fn load(inputs: &Inputs) -> Result<(Scenario, String), ExitCode> {
             .unwrap_or_else(|| PathBuf::from(".")),
         spacing: inputs.spacing,
         max_particles: inputs.max_particles,
+        // Published records are not shipped: a `reference` file not beside the scenario is
+        // looked for in the folder the user keeps them in.
+        data_dir: std::env::var_os("SLIDEWAVE_DATA")
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from),
     };
     match compile(&src, &opts) {
         Ok(s) => Ok((s, src)),
@@ -283,6 +288,9 @@ pub fn check(inputs: &Inputs, precision: Option<Precision>) -> ExitCode {
             println!("{t}");
             for d in &scenario.defaults {
                 println!("default: {d}");
+            }
+            for n in &scenario.notes {
+                println!("{n}");
             }
             println!("ok: nothing was run");
             ExitCode::SUCCESS

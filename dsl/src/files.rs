@@ -187,6 +187,59 @@ pub fn read_esri_ascii(text: &str) -> Result<HeightField, String> {
     })
 }
 
+/// Reads a laboratory record: rows of numbers split by commas, semicolons, spaces or tabs,
+/// and of each row the fields `columns` (1-based) in that order. Lines before the first row
+/// whose asked fields are numbers are a header and skipped; `#` and `//` lines are comments.
+/// Other columns may hold text (a series name). Every later row must have the asked fields
+/// as finite numbers.
+pub fn read_record(text: &str, columns: &[usize]) -> Result<Vec<Vec<f64>>, String> {
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        if is_comment_or_blank(line) {
+            continue;
+        }
+        let f = numbers(line);
+        let parsed: Option<Vec<f64>> = columns
+            .iter()
+            .map(|&c| f.get(c.wrapping_sub(1))?.parse::<f64>().ok())
+            .collect();
+        match parsed {
+            Some(v) if v.iter().all(|x| x.is_finite()) => {
+                if rows.len() * columns.len() >= MAX_VALUES {
+                    return Err(format!("more than {MAX_VALUES} values"));
+                }
+                rows.push(v);
+            }
+            None if rows.is_empty() => continue,
+            _ => {
+                let missing = columns.iter().find(|&&c| c == 0 || c > f.len());
+                return Err(match missing {
+                    Some(c) => format!("line {}: has {} fields, so no column {c}", n + 1, f.len()),
+                    None => format!(
+                        "line {}: columns {columns:?} must hold finite numbers",
+                        n + 1
+                    ),
+                });
+            }
+        }
+    }
+    if rows.is_empty() {
+        let widest = text
+            .lines()
+            .filter(|l| !is_comment_or_blank(l))
+            .map(|l| numbers(l).len())
+            .max()
+            .unwrap_or(0);
+        let asked = columns.iter().copied().max().unwrap_or(0);
+        return Err(if asked > widest {
+            format!("no column {asked}: the widest line has {widest} fields")
+        } else {
+            format!("no row has numbers in columns {columns:?}")
+        });
+    }
+    Ok(rows)
+}
+
 /// Reads x,y,z rows that cover a regular grid (any order).
 pub fn read_xyz(text: &str) -> Result<HeightField, String> {
     let mut pts = Vec::new();
@@ -258,6 +311,18 @@ pub fn read_xyz(text: &str) -> Result<HeightField, String> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_record_skips_its_header_and_text_columns_and_names_a_short_line() {
+        let text = "case,a,T,Z\nmm1,1.1,0.8,1.2\n# a comment\nmm2, 2.2 ,0.9,1.3\n";
+        let rows = super::read_record(text, &[3, 4]).expect("reads");
+        assert_eq!(rows, vec![vec![0.8, 1.2], vec![0.9, 1.3]]);
+        let e = super::read_record("0 1 2\n1 2\n", &[1, 3]).unwrap_err();
+        assert!(e.contains("line 2") && e.contains("no column 3"), "{e}");
+        let e = super::read_record("0 1\n1 x\n", &[1, 2]).unwrap_err();
+        assert!(e.contains("line 2") && e.contains("finite"), "{e}");
+        assert!(super::read_record("a b\n", &[1]).is_err(), "no data rows");
+    }
+
     use super::*;
 
     #[test]

@@ -648,3 +648,145 @@ fn byte_order_marks_and_devices() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `reference gauges from ...`: the record's columns go with the gauge statements in order
+/// (tracks first in the scene), scales and shifts take their units, a record that is not
+/// found is noted (not an error), and a record that is found is read at compile time so that
+/// a wrong column is an error at the statement.
+#[test]
+fn a_reference_record_maps_columns_to_gauges() {
+    let dir = std::env::temp_dir().join(format!("sw-reference-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("data")).expect("temp folder");
+    std::fs::write(
+        dir.join("data/rec.txt"),
+        "# t [ms], front [cm], surface [cm]\nt front surface\n0 50 1\n100 60 2\n",
+    )
+    .expect("write");
+    let base = format!(
+        "{BASE}water level 1 m\nmaterial b {{ rigid density 2000 kg/m3 }}\nslide b box (2, 0.1) (2.2, 0.3) {{ free }}\ntrack b\ngauge surface at x = 1 m\ngauge pressure at (1 m, 0.1 m)\ngauge front\n"
+    );
+    let opts = CompileOptions {
+        base_dir: dir.clone(),
+        data_dir: Some(dir.join("data")),
+        ..CompileOptions::default()
+    };
+    let line = "reference gauges from \"rec.txt\" time column 1 scaled by 1 ms shifted by 0.1 s until 0.15 s columns 3, skip, 2 scaled by 1 cm\n";
+    let s = compile(&format!("{base}{line}"), &opts)
+        .unwrap_or_else(|e| panic!("{}", e.render("t.sw", &base, false)));
+    let r = s.scene.output.reference.expect("a reference");
+    assert_eq!(r.path, Some(dir.join("data/rec.txt").display().to_string()));
+    assert_eq!((r.time_column, r.time_scale, r.time_shift), (1, 1e-3, 0.1));
+    assert_eq!(r.window, [None, Some(0.15)]);
+    assert_eq!((r.value_scale, r.value_shift), (0.01, 0.0));
+    // The track (2D: five columns after time) comes first, so the surface gauge is gauge 1,
+    // column 6, and the front gauge 3, column 8.
+    let mapped: Vec<(usize, usize, usize)> = r
+        .gauges
+        .iter()
+        .map(|c| (c.gauge, c.csv, c.record))
+        .collect();
+    assert_eq!(mapped, vec![(1, 6, 3), (3, 8, 2)]);
+    assert!(s.notes[0].contains("2 rows, for 2 gauges"), "{:?}", s.notes);
+
+    // Not found: compiled all the same, with a note of where it was looked for.
+    let s = ok(&format!(
+        "{base}reference gauges from \"absent.csv\" time column 1 columns 2, skip, skip\n"
+    ));
+    assert_eq!(s.scene.output.reference.and_then(|r| r.path), None);
+    assert!(s.notes[0].contains("not found"), "{:?}", s.notes);
+
+    let refused = |line: &str, needle: &str| {
+        let src = format!("{base}{line}");
+        match compile(&src, &opts) {
+            Ok(_) => panic!("compiled: {line}"),
+            Err(e) => {
+                assert_eq!(e.line, 13, "{e}");
+                assert!(
+                    e.message.contains(needle),
+                    "`{}` lacks `{needle}`",
+                    e.message
+                );
+                assert!(e.help.is_some(), "{e}");
+            }
+        }
+    };
+    refused(
+        "reference gauges from \"rec.txt\" time column 1 columns 2, 3\n",
+        "2 columns for 3 gauge statements",
+    );
+    refused(
+        "reference gauges from \"rec.txt\" time column 0 columns 2, skip, skip\n",
+        "whole number from 1",
+    );
+    refused(
+        "reference gauges from \"rec.txt\" time column 1 columns 2, skip, skip scaled by 1 s\n",
+        "needs a length",
+    );
+    refused(
+        "reference gauges from \"rec.txt\" time column 1 scaled by 1 m columns 2, skip, skip\n",
+        "needs a time",
+    );
+    refused(
+        "reference gauges from \"rec.txt\" time column 1 columns 2, 3, skip scaled by 1 cm\n",
+        "one scale for pressure and length",
+    );
+    refused(
+        "reference gauges from \"rec.txt\" time column 1 columns 7, skip, skip\n",
+        "no column 7",
+    );
+    refused(
+        "reference gauges from \"rec.txt\" time column 1 columns skip, skip, skip\n",
+        "every gauge is skipped",
+    );
+    refused(
+        "reference gauges from \"rec.txt\" time column 1 from 1 s until 0.5 s columns 2, skip, skip\n",
+        "is empty",
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The published records the scenarios name read through the statement: Martin & Moyce's
+/// front (a header and a text column), the Enet & Grilli gauges (fixed-width numbers) and the
+/// NTHMP benchmark 4 gauges (a `#` line, centimetres). Skipped without the data folder.
+#[test]
+fn the_published_records_read() {
+    let Some(data) = std::env::var_os("SLIDEWAVE_DATA")
+        .map(std::path::PathBuf::from)
+        .or_else(|| {
+            let d = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
+            d.is_dir().then_some(d)
+        })
+    else {
+        println!(
+            "skipped: no data folder (SLIDEWAVE_DATA); the records are listed in tests/data/SOURCES.md"
+        );
+        return;
+    };
+    let opts = CompileOptions {
+        data_dir: Some(data),
+        ..CompileOptions::default()
+    };
+    let base = format!("{BASE}water level 1 m\ngauge front\ngauge surface at x = 1 m\n");
+    for (line, rows) in [
+        (
+            "reference gauges from \"martin_moyce_1952_surge_front__pysph.csv\" time column 3 columns 4, skip scaled by 1 m",
+            25,
+        ),
+        (
+            "reference gauges from \"enet_grilli_2007_d120mm__nhwave.dat\" time column 1 columns 2, 3 scaled by 1 mm",
+            3906,
+        ),
+        (
+            "reference gauges from \"nthmp_bm4_irphe_test17_gauges__reef3d.txt\" time column 1 shifted by -48 s columns 2, 3 scaled by 1 cm",
+            2001,
+        ),
+    ] {
+        let src = format!("{base}{line}\n");
+        let s =
+            compile(&src, &opts).unwrap_or_else(|e| panic!("{}", e.render("t.sw", &src, false)));
+        match s.notes.first() {
+            Some(n) if n.contains(&format!("({rows} rows")) => {}
+            other => panic!("{line}: {other:?}"),
+        }
+    }
+}

@@ -13,6 +13,7 @@ mod bathymetry;
 mod gauges;
 mod materials;
 mod motion;
+mod reference;
 mod regions;
 mod settings;
 mod shapes;
@@ -41,6 +42,9 @@ pub struct CompileOptions {
     pub spacing: Option<f64>,
     /// Largest particle count accepted.
     pub max_particles: u64,
+    /// A folder of published records, where a `reference` file not found beside the
+    /// scenario is looked for (the command line takes it from `SLIDEWAVE_DATA`).
+    pub data_dir: Option<PathBuf>,
 }
 
 impl Default for CompileOptions {
@@ -49,6 +53,7 @@ impl Default for CompileOptions {
             base_dir: PathBuf::from("."),
             spacing: None,
             max_particles: 20_000_000,
+            data_dir: None,
         }
     }
 }
@@ -62,6 +67,8 @@ pub struct Scenario {
     pub precision: Option<String>,
     /// Defaults that were applied, for `check` to show.
     pub defaults: Vec<String>,
+    /// What `check` says besides: where the reference record was found, or looked for.
+    pub notes: Vec<String>,
 }
 
 struct Ctx<'s> {
@@ -217,6 +224,8 @@ struct Statements<'i> {
     water: Option<WaterLevel>,
     gauge_stmts: Vec<Pair<'i, Rule>>,
     profile_stmts: Vec<Pair<'i, Rule>>,
+    /// The `reference` statement, read once the gauges are.
+    reference: Option<Pair<'i, Rule>>,
 }
 
 /// The statements every scenario needs, resolved (phase two starts here).
@@ -267,6 +276,13 @@ pub fn compile(src: &str, file: Pair<Rule>, opts: &CompileOptions) -> Result<Sce
     let (gauges, gauge_spans) = gauges::gauges(cx, &st, &frame)?;
     gauges::outside_solids(cx, &gauges, &gauge_spans, &walls, frame.dp)?;
     output.gauges.extend(gauges);
+    let mut notes = Vec::new();
+    if let Some(r) = st.reference.clone() {
+        let first = output.gauges.len() - gauge_spans.len();
+        let (r, note) = reference::reference(cx, r, &output.gauges, first, frame.dim)?;
+        output.reference = Some(r);
+        notes.push(note);
+    }
     let (profiles, profile_spans) = gauges::profiles(cx, &st, &frame, &fluids)?;
     output.profiles = profiles;
     let mut numerics = st.numerics.clone();
@@ -302,6 +318,7 @@ pub fn compile(src: &str, file: Pair<Rule>, opts: &CompileOptions) -> Result<Sce
         scene,
         precision: st.precision,
         defaults,
+        notes,
     })
 }
 
@@ -425,6 +442,7 @@ fn read<'i>(
     // Gauges are resolved after the dimension is known.
     let mut gauge_stmts = Vec::new();
     let mut profile_stmts = Vec::new();
+    let mut reference = None;
 
     let dim_of = |d: &Option<(usize, Range<usize>)>, cx: &Ctx, p: &Pair<Rule>| -> Result<usize> {
         match d {
@@ -657,6 +675,10 @@ fn read<'i>(
                 track_stmts.push((id.as_str().to_string(), span(&id)));
             }
             Rule::profile_st => profile_stmts.push(st_for_err),
+            Rule::reference_st => {
+                cx.once("reference", &st_for_err)?;
+                reference = Some(st_for_err);
+            }
             Rule::set_st => {
                 let key = next()
                     .map(|k| (k.as_str().to_string(), span(&k)))
@@ -695,6 +717,7 @@ fn read<'i>(
         water,
         gauge_stmts,
         profile_stmts,
+        reference,
     })
 }
 
