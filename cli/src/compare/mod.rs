@@ -352,6 +352,7 @@ fn compare_runs(a: &Path, b: &Path, out: Option<&Path>, th: Thresholds) -> Resul
         within,
     };
     let dir = out.unwrap_or(b);
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     if !panels.is_empty() {
         let png = dir.join("compare.png");
         crate::plot::chart::panels(&png, &panels, 1, (1000, 240))?;
