@@ -57,5 +57,10 @@ gauge surface at (x0, 0.045 m)            # gauge 1, over the slide (column 2)
 gauge surface at (1.569 m, 0.350 m)       # gauge 2 (column 3)
 gauge surface at (2.029 m, 0.045 m)       # gauge 3, centre line (column 4)
 gauge surface at (2.029 m, 0.499 m)       # gauge 4 (column 5)
+
+# The laboratory record (published with NHWAVE's benchmark examples): time in column 1, the
+# gauges in millimetres in columns 2 to 5; valid to 2 s (later the columns change meaning).
+reference gauges from "enet_grilli_2007_d189mm__nhwave.dat" time column 1 until 2.0 s
+    columns 2, 3, 4, 5 scaled by 1 mm
 output gauges every 0.01 s
 output vtk every 0.1 s

@@ -3,20 +3,26 @@
 //!
 //! Every run is a `slidewave run` of its own (a subprocess), so that a run that stops is a row
 //! with its reason, and its peak memory is its own: the largest resident set (VmHWM in
-//! /proc/PID/status) seen while it ran, read every 50 ms. The reference is the finest f64 run
-//! of the grid (the study says so). The error of a run is measured at each of the scene's
-//! gauges against the reference on the reference's times: NRMSE (RMS over the reference's
-//! range, or the resolution's scale when that is larger), Pearson's r, crest and trough error
-//! (the run's largest and smallest value less the reference's, over its range) and arrival
-//! error (when the series first moves from its start by a tenth of the reference's range, run
-//! less reference). A run's error is the mean NRMSE over its gauges. The observed order of
-//! convergence between two spacings dp1 > dp2 of one precision is the p for which
-//! e1 / e2 = (dp1^p - dp0^p) / (dp2^p - dp0^p), dp0 the reference's spacing (the reference is
-//! itself in error by about C dp0^p).
+//! /proc/PID/status) seen while it ran, read every 50 ms.
+//!
+//! The reference is the laboratory record the scenario names (`reference gauges from ...`)
+//! when it can be read, and otherwise the finest f64 run of the grid; the study says which.
+//! The error of a run is measured at each gauge the reference has, on the reference's times:
+//! NRMSE (RMS over the reference's range, or the resolution's scale when that is larger),
+//! Pearson's r, crest and trough error (the run's largest and smallest value less the
+//! reference's, over its range) and arrival error (when the series first moves from its start
+//! by a tenth of the reference's range, run less reference). For a surge front the error is
+//! the RMS of the relative error (x_run - x_ref) / x_ref instead. A run's error is the mean
+//! over its gauges. The observed order of convergence between two spacings dp1 > dp2 of one
+//! precision is the p for which e1 / e2 = (dp1^p - dp0^p) / (dp2^p - dp0^p), dp0 the
+//! reference run's spacing (that run is itself in error by about C dp0^p), or dp0 = 0 against
+//! a record.
 
-use crate::compare::series::{Table, compare_series};
+use crate::compare::series::{Table, compare_series, interpolate};
 use crate::plot::chart::{self, Panel, Series};
+use crate::record::Record;
 use serde::Serialize;
+use slidewave_core::scene::Scene;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode, Stdio};
 use std::time::{Duration, Instant};
@@ -161,21 +167,85 @@ fn arrival(ts: &[f64], ys: &[f64], threshold: f64) -> Option<f64> {
         .map(|(t, _)| *t)
 }
 
-/// The error measures of the run in `dir` against the reference gauges `reference`.
-fn measure(row: &mut Row, reference: &Table, dir: &Path, dp: f64) -> Result<(), String> {
+/// One gauge of the reference: its series, its gauges.csv column in the runs, and whether it
+/// is a surge front (measured by the RMS relative error, not the NRMSE).
+struct Target {
+    times: Vec<f64>,
+    values: Vec<f64>,
+    csv: usize,
+    front: bool,
+}
+
+/// The targets of the finest run's gauges.csv: every gauge column.
+fn run_targets(reference: &Table) -> Vec<Target> {
+    (1..reference.header.len())
+        .map(|c| Target {
+            times: reference.column(0),
+            values: reference.column(c),
+            csv: c,
+            front: reference.header[c].starts_with("front x"),
+        })
+        .collect()
+}
+
+/// The targets of a laboratory record.
+fn record_targets(record: &Record, header: &[String]) -> Vec<Target> {
+    record
+        .series
+        .iter()
+        .map(|s| Target {
+            times: s.times.clone(),
+            values: s.values.clone(),
+            csv: s.csv,
+            front: header.get(s.csv).is_some_and(|h| h.starts_with("front x")),
+        })
+        .collect()
+}
+
+/// RMS of (run - reference) / reference on the reference's times the run covers.
+fn rms_relative(target: &Target, tt: &[f64], yt: &[f64]) -> Option<f64> {
+    let rel: Vec<f64> = target
+        .times
+        .iter()
+        .zip(&target.values)
+        .map(|(&t, &r)| (interpolate(tt, yt, t) - r) / r)
+        .filter(|e| e.is_finite())
+        .collect();
+    (!rel.is_empty()).then(|| (rel.iter().map(|e| e * e).sum::<f64>() / rel.len() as f64).sqrt())
+}
+
+/// The error measures of the run in `dir` against `targets`; `header` is the reference run's
+/// (None for a record, whose columns are checked against the scene instead).
+fn measure(
+    row: &mut Row,
+    targets: &[Target],
+    header: Option<&[String]>,
+    dir: &Path,
+    dp: f64,
+) -> Result<(), String> {
     let t = Table::read(&dir.join("gauges.csv"))?;
-    if t.header != reference.header {
+    if header.is_some_and(|h| h != t.header.as_slice()) {
         return Err("its gauges differ from the reference's".into());
     }
-    let (tr, tt) = (reference.column(0), t.column(0));
+    let tt = t.column(0);
     let (mut e, mut r, mut crest, mut trough, mut arr) = (vec![], vec![], vec![], vec![], vec![]);
-    for c in 1..t.header.len() {
-        let (yr, yt) = (reference.column(c), t.column(c));
-        let d = compare_series((&tr, &yr), (&tt, &yt), dp);
+    for target in targets {
+        if target.csv >= t.header.len() {
+            return Err(format!("its gauges.csv has no column {}", target.csv + 1));
+        }
+        let (tr, yr, yt) = (&target.times, &target.values, t.column(target.csv));
+        let d = compare_series((tr, yr), (&tt, &yt), dp);
         let finite =
             |v: &[f64]| -> Vec<f64> { v.iter().copied().filter(|x| x.is_finite()).collect() };
-        let (fr, ft) = (finite(&yr), finite(&yt));
+        let (fr, ft) = (finite(yr), finite(&yt));
         if fr.is_empty() || ft.is_empty() {
+            continue;
+        }
+        if let Some(p) = d.pearson {
+            r.push(p);
+        }
+        if target.front {
+            e.extend(rms_relative(target, &tt, &yt));
             continue;
         }
         let (rmax, rmin) = (
@@ -184,15 +254,9 @@ fn measure(row: &mut Row, reference: &Table, dir: &Path, dp: f64) -> Result<(), 
         );
         let range = (rmax - rmin).max(dp);
         e.push(d.nrmse);
-        if let Some(p) = d.pearson {
-            r.push(p);
-        }
         crest.push((ft.iter().copied().fold(f64::MIN, f64::max) - rmax) / range);
         trough.push((ft.iter().copied().fold(f64::MAX, f64::min) - rmin) / range);
-        if let (Some(a), Some(b)) = (
-            arrival(&tt, &yt, 0.1 * range),
-            arrival(&tr, &yr, 0.1 * range),
-        ) {
+        if let (Some(a), Some(b)) = (arrival(&tt, &yt, 0.1 * range), arrival(tr, yr, 0.1 * range)) {
             arr.push(a - b);
         }
     }
@@ -213,7 +277,7 @@ fn opt(x: Option<f64>) -> String {
 
 fn write_csv(path: &Path, rows: &[Row]) -> Result<(), String> {
     let mut s = String::from(
-        "spacing [m],precision,threads,particles,steps,wall [s],particle-steps,particle-steps/s,peak memory [MB],error (mean gauge NRMSE),pearson,crest error,trough error,arrival error [s],status\n",
+        "spacing [m],precision,threads,particles,steps,wall [s],particle-steps,particle-steps/s,peak memory [MB],error (gauge mean),pearson,crest error,trough error,arrival error [s],status\n",
     );
     for r in rows {
         s += &format!(
@@ -282,7 +346,8 @@ fn orders(rows: &[Row], precisions: &[String], h0: f64) -> Vec<(String, f64, f64
 
 /// `slidewave study convergence`: exit 0 when the study ran (whatever its runs did), 2 on bad
 /// input, 1 when no reference could be run or the results could not be written.
-pub fn study(s: &Settings<'_>, file_spacing: f64) -> ExitCode {
+pub fn study(s: &Settings<'_>, scene: &Scene) -> ExitCode {
+    let file_spacing = scene.spacing;
     let mut spacings = if s.spacings.is_empty() {
         vec![4.0 * file_spacing, 2.0 * file_spacing, file_spacing]
     } else {
@@ -307,48 +372,74 @@ pub fn study(s: &Settings<'_>, file_spacing: f64) -> ExitCode {
             rows.push(row);
         }
     }
-    // The reference: the finest completed f64 run, else the finest completed one.
-    let finest = |prec: Option<&str>| {
-        rows.iter()
-            .enumerate()
-            .filter(|(_, r)| r.status == "completed" && prec.is_none_or(|p| r.precision == p))
-            .min_by(|a, b| a.1.spacing.total_cmp(&b.1.spacing))
-            .map(|(i, _)| i)
-    };
-    let Some(k) = finest(Some("f64")).or_else(|| finest(None)) else {
-        eprintln!("error: no run of the grid completed, so there is no reference");
-        let _ = write_csv(&s.out.join("study.csv"), &rows);
-        return ExitCode::from(1);
-    };
-    let reference_dir = PathBuf::from(&rows[k].dir);
-    let reference = match Table::read(&reference_dir.join("gauges.csv")) {
-        Ok(t) => t,
-        Err(e) => {
-            eprintln!(
-                "error: the reference run has no gauges to compare ({e}); give the scenario gauges"
-            );
-            return ExitCode::from(1);
-        }
-    };
-    let ref_label = format!(
-        "the finest run of the grid (dp {} m, {})",
-        rows[k].spacing, rows[k].precision
-    );
-    let coarsest = spacings[0];
-    for (i, r) in rows.iter_mut().enumerate() {
-        if i == k || r.status != "completed" {
-            continue;
-        }
-        let dir = PathBuf::from(&r.dir);
-        if let Err(e) = measure(r, &reference, &dir, coarsest) {
-            r.status = format!("completed; not measured: {e}");
-        }
+    // The reference: the scene's laboratory record when it can be read, else the finest
+    // completed f64 run, else the finest completed one.
+    let record = scene.output.reference.as_ref().map(Record::read);
+    if let Some(Err(e)) = &record {
+        eprintln!("study: {e}; measuring against the finest run of the grid instead");
     }
-    let orders = orders(&rows, &s.precisions, rows[k].spacing);
+    let coarsest = spacings[0];
+    let (ref_label, h0) = if let Some(Ok(record)) = &record {
+        let name = Path::new(&record.path)
+            .file_name()
+            .map_or(record.path.clone(), |n| n.to_string_lossy().to_string());
+        let label = format!("the laboratory record {name}");
+        for r in rows.iter_mut().filter(|r| r.status == "completed") {
+            let dir = PathBuf::from(&r.dir);
+            let header = Table::read(&dir.join("gauges.csv")).map(|t| t.header);
+            let result =
+                header.and_then(|h| measure(r, &record_targets(record, &h), None, &dir, coarsest));
+            if let Err(e) = result {
+                r.status = format!("completed; not measured: {e}");
+            }
+        }
+        // Against an experiment every run keeps the model's own error, so the orders are
+        // taken as if the reference were exact (h0 = 0).
+        (label, 0.0)
+    } else {
+        let finest = |prec: Option<&str>| {
+            rows.iter()
+                .enumerate()
+                .filter(|(_, r)| r.status == "completed" && prec.is_none_or(|p| r.precision == p))
+                .min_by(|a, b| a.1.spacing.total_cmp(&b.1.spacing))
+                .map(|(i, _)| i)
+        };
+        let Some(k) = finest(Some("f64")).or_else(|| finest(None)) else {
+            eprintln!("error: no run of the grid completed, so there is no reference");
+            let _ = write_csv(&s.out.join("study.csv"), &rows);
+            return ExitCode::from(1);
+        };
+        let reference_dir = PathBuf::from(&rows[k].dir);
+        let reference = match Table::read(&reference_dir.join("gauges.csv")) {
+            Ok(t) => t,
+            Err(e) => {
+                eprintln!(
+                    "error: the reference run has no gauges to compare ({e}); give the scenario gauges"
+                );
+                return ExitCode::from(1);
+            }
+        };
+        let label = format!(
+            "the finest run of the grid (dp {} m, {})",
+            rows[k].spacing, rows[k].precision
+        );
+        let targets = run_targets(&reference);
+        for (i, r) in rows.iter_mut().enumerate() {
+            if i == k || r.status != "completed" {
+                continue;
+            }
+            let dir = PathBuf::from(&r.dir);
+            if let Err(e) = measure(r, &targets, Some(&reference.header), &dir, coarsest) {
+                r.status = format!("completed; not measured: {e}");
+            }
+        }
+        (label, rows[k].spacing)
+    };
+    let orders = orders(&rows, &s.precisions, h0);
 
     println!("reference: {ref_label}");
     println!(
-        "| spacing [m] | precision | particles | steps | wall [s] | particle-steps/s | peak MB | error (NRMSE) | Pearson | crest | trough | arrival [s] | status |"
+        "| spacing [m] | precision | particles | steps | wall [s] | particle-steps/s | peak MB | error | Pearson | crest | trough | arrival [s] | status |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in &rows {
@@ -400,7 +491,7 @@ pub fn study(s: &Settings<'_>, file_spacing: f64) -> ExitCode {
     let json = Json {
         scenario: s.file.display().to_string(),
         reference: &ref_label,
-        error: "mean over the gauges of the RMS difference from the reference over the reference's range (NRMSE)",
+        error: "mean over the reference's gauges of the NRMSE (the RMS difference over the reference's range), for a surge front of the RMS relative error",
         runs: &rows,
         orders: orders
             .iter()
@@ -436,7 +527,7 @@ pub fn study(s: &Settings<'_>, file_spacing: f64) -> ExitCode {
     let panel = Panel {
         title: format!("error against wall time; reference: {ref_label}"),
         x: "log10 wall time [s]".into(),
-        y: "log10 error (mean gauge NRMSE)".into(),
+        y: "log10 error (gauge mean of NRMSE; fronts: RMS relative)".into(),
         series,
     };
     if let Err(e) = chart::panels(&png, &[panel], 1, (900, 600)) {

@@ -8,6 +8,7 @@ mod examples;
 mod output_dir;
 mod plot;
 mod progress;
+mod record;
 mod resume;
 mod scenario_cmd;
 mod solve;
@@ -586,7 +587,7 @@ fn main() -> ExitCode {
                 until,
                 out: &out,
             };
-            convergence::study(&settings, scenario.scene.spacing)
+            convergence::study(&settings, &scenario.scene)
         }
         Command::Study {
             what:

@@ -78,6 +78,8 @@ pub struct RunSummary {
     pub precision: String,
     /// Material names in index order (run.json's exclusion account lists them all).
     pub materials: Vec<String>,
+    /// The scene's laboratory record, when it names one.
+    pub reference: Option<slidewave_core::scene::Reference>,
 }
 
 impl RunSummary {
@@ -112,6 +114,9 @@ impl RunSummary {
                         .collect()
                 })
                 .unwrap_or_default(),
+            reference: v
+                .get("reference")
+                .and_then(|r| serde_json::from_value(r.clone()).ok()),
         })
     }
 }

@@ -85,10 +85,10 @@ fn compare_reports_differences_with_a_verdict() {
     dam_break(&f32_run, "0.04", "f32", &[]);
     dam_break(&fine, "0.02", "f64", &[]);
 
-    // run --plot: three gauge panels of 260 pixels, one profile panel of 320, and the first,
+    // run --plot: four gauge panels of 260 pixels, one profile panel of 320, and the first,
     // middle and last snapshots at the width of 1000 pixels.
     let plots = f64_run.join("plots");
-    assert_eq!(png_size(&plots.join("gauges.png")), (1000, 3 * 260));
+    assert_eq!(png_size(&plots.join("gauges.png")), (1000, 4 * 260));
     assert_eq!(png_size(&plots.join("profiles.png")), (1000, 320));
     let snapshots: Vec<_> = std::fs::read_dir(&plots)
         .expect("plots")
@@ -119,8 +119,17 @@ fn compare_reports_differences_with_a_verdict() {
     // velocity field.
     let (out, precision) = compare(&f64_run, &f32_run, &[]);
     assert_eq!(out.status.code(), Some(0), "{out:?}");
-    // compare.png: each of the three gauges, A and B over B - A, 240 pixels a panel.
-    assert_eq!(png_size(&f32_run.join("compare.png")), (1000, 6 * 240));
+    // compare.png: each of the four gauges, A and B over B - A, 240 pixels a panel.
+    assert_eq!(png_size(&f32_run.join("compare.png")), (1000, 8 * 240));
+    // --out: a folder of its own, made when missing.
+    let elsewhere = d.join("comparisons/f32-f64");
+    let (out, _) = compare(
+        &f64_run,
+        &f32_run,
+        &["--out", elsewhere.to_str().expect("path")],
+    );
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    assert!(elsewhere.join("compare.json").is_file() && elsewhere.join("compare.png").is_file());
     let (out, spacing) = compare(&fine, &f64_run, &[]);
     let text = String::from_utf8_lossy(&out.stdout).to_string();
     assert!(out.status.code() == Some(0), "{text}");
@@ -205,7 +214,7 @@ fn the_convergence_study_of_a_tiny_case() {
         "particle-steps",
         "particle-steps/s",
         "peak memory [MB]",
-        "error (mean gauge NRMSE)",
+        "error (gauge mean)",
         "pearson",
         "crest error",
         "trough error",
@@ -218,7 +227,7 @@ fn the_convergence_study_of_a_tiny_case() {
     assert_eq!(rows.len(), 6, "three spacings in two precisions");
     let col = |name: &str| header.iter().position(|h| *h == name).expect("column");
     let (e, p, s) = (
-        col("error (mean gauge NRMSE)"),
+        col("error (gauge mean)"),
         col("precision"),
         col("spacing [m]"),
     );
@@ -262,5 +271,114 @@ fn a_study_of_a_scenario_without_gauges_is_refused() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("has none"));
     assert!(!d.join("study").exists(), "nothing was run");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// `study convergence` against a laboratory record: here a record made from a run of the
+/// scenario itself, written as an experiment would be (time in ms with another origin, the
+/// gauges in mm, in another column order, one gauge missing). The run it was made from must
+/// then measure zero error (up to gauges.csv's six digits), the other spacing not; `plot`
+/// draws the record beside the gauges it has.
+#[test]
+fn a_study_against_a_record_measures_each_run_against_it() {
+    let d = tmp("record");
+    let scenario = d.join("tank.sw");
+    let source = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/dam-break-2d.sw"),
+    )
+    .expect("scenario");
+    // The bundled dam break with its gauges and its reference replaced.
+    let body: String = source
+        .lines()
+        .filter(|l| {
+            !l.starts_with("gauge")
+                && !l.starts_with("reference")
+                && !l.starts_with("    time")
+                && !l.starts_with("    columns")
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let gauges = "gauge surface at x = 0.5 m\ngauge pressure at (0.5 m, 0.1 m)\ngauge front\n";
+    let reference = "reference gauges from \"record.txt\" time column 1 scaled by 1 ms shifted by 0.1 s columns 3, skip, 2 scaled by 1 mm\n";
+    std::fs::write(&scenario, format!("{body}{gauges}{reference}")).expect("write");
+    let source_run = d.join("source");
+    let o = bin()
+        .arg("run")
+        .arg(&scenario)
+        .arg("--out")
+        .arg(&source_run)
+        .args(["--until", "0.3", "--spacing", "0.05", "--quiet"])
+        .output()
+        .expect("runs");
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    let table = std::fs::read_to_string(source_run.join("gauges.csv")).expect("gauges.csv");
+    let mut record = String::from("# t [ms], front [mm], surface [mm]\n");
+    for line in table.lines().skip(1) {
+        let f: Vec<f64> = line
+            .split(',')
+            .map(|v| v.parse().unwrap_or(f64::NAN))
+            .collect();
+        if f.iter().all(|v| v.is_finite()) {
+            let ms = (f[0] - 0.1) * 1e3;
+            record += &format!("{ms:.9} {:.9} {:.9}\n", f[3] * 1e3, f[1] * 1e3);
+        }
+    }
+    std::fs::write(d.join("record.txt"), record).expect("record");
+    let out = bin()
+        .args(["study", "convergence"])
+        .arg(&scenario)
+        .args([
+            "--spacings",
+            "0.1,0.05",
+            "--precisions",
+            "f64",
+            "--until",
+            "0.3",
+        ])
+        .arg("--out")
+        .arg(d.join("study"))
+        .output()
+        .expect("runs");
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(text.contains("reference: the laboratory record"), "{text}");
+    let csv = std::fs::read_to_string(d.join("study/study.csv")).expect("study.csv");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).expect("column");
+    let (e, s) = (col("error (gauge mean)"), col("spacing [m]"));
+    let errors: Vec<(f64, f64)> = lines
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .map(|r| {
+            (
+                r[s].parse().expect("dp"),
+                r[e].parse().expect("every run is measured"),
+            )
+        })
+        .collect();
+    println!("errors against the record: {errors:?}");
+    assert_eq!(errors.len(), 2);
+    assert!(errors[1].0 == 0.05 && errors[1].1 < 1e-5, "{errors:?}");
+    assert!(errors[0].1 > 1e-3, "the other spacing differs: {errors:?}");
+
+    let o = bin()
+        .arg("plot")
+        .arg(d.join("study/runs/dp0.1_f64"))
+        .output()
+        .expect("plot");
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    assert!(
+        !String::from_utf8_lossy(&o.stderr).contains("without it"),
+        "the record is drawn: {o:?}"
+    );
+    assert_eq!(
+        png_size(&d.join("study/runs/dp0.1_f64/plots/gauges.png")),
+        (1000, 3 * 260)
+    );
     let _ = std::fs::remove_dir_all(&d);
 }

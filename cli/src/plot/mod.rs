@@ -1,11 +1,13 @@
 //! `slidewave plot DIR` (and `run --plot`): PNG pictures of one run, into DIR/plots:
-//! `gauges.png` (each surface and pressure gauge against time), `tracks.png` (each rigid
+//! `gauges.png` (each surface, pressure and front gauge against time, with the scene's
+//! laboratory record where it names one), `tracks.png` (each rigid
 //! body's displacement, velocity and path), `profiles.png` (each profile at its times) and
 //! `snapshot_<t>s.png` (the particles at chosen times, coloured by material or speed).
 
 pub mod chart;
 
 use crate::compare::series::Table;
+use crate::record::Record;
 use chart::{Cloud, Mark, Panel, Series};
 use slidewave_core::io::vtk::read_vtu;
 use std::path::{Path, PathBuf};
@@ -56,8 +58,31 @@ fn is_gauge(header: &str) -> bool {
         || header.starts_with("front x")
 }
 
-/// gauges.png and tracks.png from gauges.csv.
-fn gauge_pictures(dir: &Path, out: &Path, o: &Options) -> Result<Vec<PathBuf>, String> {
+/// The record's series drawn beside the gauge in gauges.csv column `c`: dots where the
+/// record is sparse (a digitised figure), a dashed line where it is dense (a sampled signal).
+fn record_series(record: Option<&Record>, c: usize) -> Option<Series> {
+    let s = record?.series.iter().find(|s| s.csv == c)?;
+    let points: Vec<(f64, f64)> = s.times.iter().copied().zip(s.values.clone()).collect();
+    Some(Series {
+        name: "record".into(),
+        mark: if points.len() <= 200 {
+            Mark::Points
+        } else {
+            Mark::Dashed
+        },
+        points,
+        labels: Vec::new(),
+    })
+}
+
+/// gauges.png and tracks.png from gauges.csv, with the scene's laboratory record beside the
+/// gauges it has.
+fn gauge_pictures(
+    dir: &Path,
+    out: &Path,
+    run: &RunInfo,
+    o: &Options,
+) -> Result<Vec<PathBuf>, String> {
     let path = dir.join("gauges.csv");
     if !path.exists() {
         return Ok(Vec::new());
@@ -66,17 +91,31 @@ fn gauge_pictures(dir: &Path, out: &Path, o: &Options) -> Result<Vec<PathBuf>, S
     let time = t.column(0);
     let series = |c: usize| -> Vec<(f64, f64)> { time.iter().copied().zip(t.column(c)).collect() };
     let mut written = Vec::new();
+    let record = match run.reference.as_ref().map(Record::read) {
+        Some(Ok(r)) => Some(r),
+        Some(Err(e)) => {
+            eprintln!("plot: {e}; the gauges are drawn without it");
+            None
+        }
+        None => None,
+    };
     let gauges: Vec<Panel> = (1..t.header.len())
         .filter(|&c| is_gauge(&t.header[c]))
-        .map(|c| Panel {
-            title: if t.column(c).iter().all(|v| !v.is_finite()) {
-                format!("{}: no values (dry the whole run)", t.header[c])
-            } else {
-                t.header[c].clone()
-            },
-            x: "time [s]".into(),
-            y: unit(&t.header[c]).to_string(),
-            series: vec![Series::line("", series(c))],
+        .map(|c| {
+            let recorded = record_series(record.as_ref(), c);
+            let name = if recorded.is_some() { "run" } else { "" };
+            Panel {
+                title: if t.column(c).iter().all(|v| !v.is_finite()) {
+                    format!("{}: no values (dry the whole run)", t.header[c])
+                } else {
+                    t.header[c].clone()
+                },
+                x: "time [s]".into(),
+                y: unit(&t.header[c]).to_string(),
+                series: std::iter::once(Series::line(name, series(c)))
+                    .chain(recorded)
+                    .collect(),
+            }
         })
         .collect();
     if !gauges.is_empty() {
@@ -298,7 +337,7 @@ pub fn plot(dir: &Path, o: &Options) -> Result<Vec<PathBuf>, String> {
     let run = RunInfo::read(dir)?;
     let out = dir.join("plots");
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let mut written = gauge_pictures(dir, &out, o)?;
+    let mut written = gauge_pictures(dir, &out, &run, o)?;
     written.extend(profile_picture(dir, &out, o)?);
     written.extend(snapshot_pictures(dir, &out, &run, o)?);
     Ok(written)
