@@ -192,6 +192,15 @@ fn killed_and_resumed(name: &str, text: &str, precision: &str, every: &str) {
     ] {
         assert_eq!(a[key], b[key], "run.json {key}");
     }
+    let c = &a["checkpoints"];
+    eprintln!(
+        "{name} {precision}: {} steps, {} fluid particles; {} checkpoints of {} bytes, {:.4} s writing them; every file byte-identical",
+        a["steps"],
+        a["fluid_particles"],
+        c["written"],
+        c["last_bytes"],
+        c["seconds"].as_f64().unwrap_or(0.0)
+    );
     assert!(b["checkpoints"]["resumed_from"].as_f64().is_some());
     assert!(a["checkpoints"]["written"].as_u64().expect("count") >= 3);
     let _ = std::fs::remove_dir_all(&d);
