@@ -260,6 +260,21 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
         }
     }
 
+    /// [`CellGrid::wrap`] for a position kept in f64 (mixed precision).
+    pub fn wrap_f64(&self, x: &mut Vector<f64, D>) {
+        for d in 0..D {
+            if self.periodic[d] {
+                let l = self.period[d].to_f64();
+                let o = self.origin[d].to_f64();
+                if x[d] < o {
+                    x[d] += l;
+                } else if x[d] >= o + l {
+                    x[d] -= l;
+                }
+            }
+        }
+    }
+
     /// Wraps a position into the periodic axes' range.
     #[inline(always)]
     pub fn wrap(&self, x: &mut Vector<T, D>) {

@@ -60,6 +60,10 @@ pub struct FluidParticles<T: Real, const D: usize> {
     pub material: Vec<u16>,
     /// Stable particle id (the index at build time), kept through reordering.
     pub id: Vec<u32>,
+    /// Mixed precision: the positions kept in f64 (None: off). Each drift adds the step's
+    /// displacement, computed in the solver's precision, to these, and `pos` is their rounding
+    /// (see `Simulation::keep_positions_in_f64`).
+    pub pos_hi: Option<Vec<Vector<f64, D>>>,
 }
 
 impl<T: Real, const D: usize> FluidParticles<T, D> {
@@ -85,6 +89,9 @@ impl<T: Real, const D: usize> FluidParticles<T, D> {
             );
         }
         for_each_array!(self, apply, order);
+        if let Some(hi) = self.pos_hi.as_mut() {
+            apply(hi, order);
+        }
     }
 
     /// Removes the particles at `indices` (increasing, no repeats) from every array, keeping
@@ -106,6 +113,9 @@ impl<T: Real, const D: usize> FluidParticles<T, D> {
         }
         debug_assert!(indices.windows(2).all(|w| w[0] < w[1]));
         for_each_array!(self, apply, indices);
+        if let Some(hi) = self.pos_hi.as_mut() {
+            apply(hi, indices);
+        }
     }
 }
 
@@ -176,7 +186,9 @@ mod tests {
             f.material.push(i as u16);
             f.id.push(10 + i);
         }
+        f.pos_hi = Some(f.pos.clone());
         f.remove(&[0, 3, 5]);
+        assert_eq!(f.pos_hi.as_ref().map(|h| h[1][0]), Some(2.0));
         assert_eq!(f.id, vec![11, 12, 14]);
         assert_eq!(f.material, vec![1, 2, 4]);
         assert_eq!(f.rho, vec![1001.0, 1002.0, 1004.0]);

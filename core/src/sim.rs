@@ -340,6 +340,62 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         }
     }
 
+    /// Mixed precision: from now on the fluid's positions are kept in f64 as well, and each
+    /// drift adds the step's displacement (v dt and the shift, computed in `T`) to those, so
+    /// that a small displacement is not lost to the rounding of a large coordinate (in f32 a
+    /// coordinate near 4 m has a spacing of 4.8e-7 m, against v dt ~ 1e-4 m in a dam break).
+    /// The sums over pairs stay in `T`, with `pos` the rounding of the f64 positions. Time is
+    /// f64 in every precision.
+    pub fn keep_positions_in_f64(&mut self) {
+        let hi = self
+            .fluid
+            .pos
+            .iter()
+            .map(|x| x.map(|c| c.to_f64()))
+            .collect();
+        self.fluid.pos_hi = Some(hi);
+    }
+
+    /// True when the positions are kept in f64 ([`Simulation::keep_positions_in_f64`]).
+    pub fn positions_in_f64(&self) -> bool {
+        self.fluid.pos_hi.is_some()
+    }
+
+    /// The kick and drift of [`Simulation::step`] with the positions kept in f64.
+    fn kick_and_drift_f64(&mut self, dt: T, half: T) {
+        let FluidParticles {
+            pos,
+            pos_hi,
+            vel,
+            acc,
+            rho,
+            shift,
+            ..
+        } = &mut self.fluid;
+        let Some(hi) = pos_hi.as_mut() else { return };
+        let grid = &self.fluid_grid;
+        let shifting = self.plan.shifting;
+        let max_shift = self.params.max_shift;
+        pos.par_iter_mut()
+            .zip(hi.par_iter_mut())
+            .zip(vel.par_iter_mut())
+            .zip(acc.par_iter())
+            .zip(rho.par_iter_mut())
+            .zip(shift.par_iter())
+            .with_min_len(1024)
+            .for_each(|(((((x, h), v), a), r), s)| {
+                *v += a * half;
+                *h += (*v * dt).map(|c| c.to_f64());
+                if shifting {
+                    let (dx, drho) = s.step(v.norm() * dt, max_shift);
+                    *h += dx.map(|c| c.to_f64());
+                    *r += drho;
+                }
+                grid.wrap_f64(h);
+                *x = h.map(T::of);
+            });
+    }
+
     /// Advances one step, at most to `t_end`. Returns the dt taken, or the health error of the
     /// resulting state (the state is then left as it is, for inspection).
     pub fn step(&mut self, t_end: f64) -> Result<f64, Box<HealthError>> {
@@ -356,7 +412,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let half = T::of(0.5 * dt_f);
 
         // Kick and drift.
-        {
+        if self.fluid.pos_hi.is_some() {
+            self.kick_and_drift_f64(dt, half);
+        } else {
             let FluidParticles {
                 pos,
                 vel,

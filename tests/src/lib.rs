@@ -176,6 +176,7 @@ pub fn assert_bitwise_equal<T: Real, const D: usize>(a: &Simulation<T, D>, b: &S
             "density of {i}"
         );
     }
+    assert_eq!(a.fluid.pos_hi, b.fluid.pos_hi, "positions kept in f64");
 }
 
 /// The bundled `scenarios/` folder.

@@ -29,7 +29,7 @@ use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 /// Version of the file layout; a checkpoint of another format is refused.
-pub const FORMAT: u32 = 1;
+pub const FORMAT: u32 = 2;
 
 /// File name of the newest checkpoint in an output folder.
 pub const FILE: &str = "checkpoint.swc";

@@ -156,6 +156,11 @@ pub(super) fn encode<T: Real, const D: usize>(sim: &Simulation<T, D>, e: &mut En
     e.count(f.len());
     f.material.iter().for_each(|&m| e.u32(u32::from(m)));
     f.id.iter().for_each(|&i| e.u32(i));
+    // Mixed precision: a flag, then the f64 positions.
+    e.u8(u8::from(f.pos_hi.is_some()));
+    if let Some(hi) = &f.pos_hi {
+        e.vectors(hi);
+    }
 
     let w = &sim.walls;
     e.vectors(&w.pos);
@@ -308,6 +313,21 @@ pub(super) fn decode<T: Real, const D: usize>(
         f.material.push(m as u16);
     }
     f.id = (0..n).map(|_| d.u32()).collect::<Result<_, _>>()?;
+    let mixed = match d.u8()? {
+        0 => false,
+        1 => true,
+        _ => return Err(CheckpointError::Malformed("unknown mixed-precision flag")),
+    };
+    if mixed != sim.positions_in_f64() {
+        return Err(CheckpointError::Malformed(
+            "positions kept in f64 in one of the checkpoint and the run only (mixed precision)",
+        ));
+    }
+    if mixed {
+        let hi = d.vectors::<f64, D>()?;
+        same_length(n, &[hi.len()])?;
+        f.pos_hi = Some(hi);
+    }
     sim.fluid = f;
 
     let built = sim.walls.len();

@@ -40,7 +40,7 @@ pub struct RunReport {
     pub scene: String,
     /// slidewave-core version.
     pub version: String,
-    /// "f32" or "f64".
+    /// "f32", "f64" or "mixed" (f32 with the positions kept in f64).
     pub precision: String,
     /// 2 or 3.
     pub dimension: usize,
@@ -111,7 +111,12 @@ pub fn report<T: Real, const D: usize>(
     RunReport {
         scene: sim.name.clone(),
         version: env!("CARGO_PKG_VERSION").to_string(),
-        precision: T::NAME.to_string(),
+        precision: if sim.positions_in_f64() {
+            // f32 pair sums with the positions kept in f64 (`Simulation::keep_positions_in_f64`).
+            "mixed".to_string()
+        } else {
+            T::NAME.to_string()
+        },
         dimension: D,
         threads,
         fluid_particles: sim.fluid.len(),

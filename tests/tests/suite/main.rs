@@ -17,6 +17,7 @@ mod excluded;
 mod hard_cases;
 mod heinrich;
 mod hydrostatic;
+mod mixed;
 mod multiphase;
 mod output_faults;
 mod poiseuille;
