@@ -114,6 +114,12 @@ pub fn run(grid: &Grid, s: &Settings<'_>) -> ExitCode {
     let until = s
         .until
         .unwrap_or(bench_scene(grid.dimension, 0.02).duration);
+    if grid.precisions.contains(&Precision::Mixed) {
+        eprintln!(
+            "error: bench runs f32 and f64; mixed precision is measured, with its error, by `slidewave study convergence FILE --precisions f32,mixed,f64`"
+        );
+        return ExitCode::from(2);
+    }
     let stored = match s.baseline.map(read_baseline).transpose() {
         Ok(b) => b,
         Err(e) => {
@@ -281,10 +287,7 @@ fn run_other(
 }
 
 fn precision_name(p: Precision) -> &'static str {
-    match p {
-        Precision::F32 => "f32",
-        Precision::F64 => "f64",
-    }
+    p.name()
 }
 
 /// The row of the median wall time, the slower of the middle two for an even count (the

@@ -28,6 +28,28 @@ pub enum Precision {
     F32,
     /// Double precision (default).
     F64,
+    /// Mixed: f32 sums over pairs with the positions kept in f64 (each step's displacement,
+    /// computed in f32, added to an f64 position), so that small steps are not lost to the
+    /// rounding of large coordinates.
+    Mixed,
+}
+
+impl Precision {
+    /// The name on the command line and in the study's rows.
+    pub fn name(self) -> &'static str {
+        match self {
+            Precision::F32 => "f32",
+            Precision::F64 => "f64",
+            Precision::Mixed => "mixed",
+        }
+    }
+
+    /// The precision of `name` ("f32", "f64" or "mixed").
+    pub fn from_name(name: &str) -> Option<Precision> {
+        [Precision::F32, Precision::F64, Precision::Mixed]
+            .into_iter()
+            .find(|p| p.name() == name)
+    }
 }
 
 #[derive(Parser, Debug)]
@@ -576,13 +598,7 @@ fn main() -> ExitCode {
             let settings = convergence::Settings {
                 file: &file,
                 spacings,
-                precisions: precisions
-                    .iter()
-                    .map(|p| match p {
-                        Precision::F32 => "f32".to_string(),
-                        Precision::F64 => "f64".to_string(),
-                    })
-                    .collect(),
+                precisions: precisions.iter().map(|p| p.name().to_string()).collect(),
                 threads,
                 until,
                 out: &out,

@@ -154,11 +154,14 @@ pub fn resume(dir: &Path, threads: Option<usize>, quiet: bool) -> ExitCode {
         Ok(s) => s,
         Err(code) => return code,
     };
-    let precision = if loaded.header.precision == "f32" {
-        Precision::F32
-    } else {
-        Precision::F64
-    };
+    // The run's own record, which tells mixed precision from f32 (the state's type is f32
+    // in both).
+    let precision =
+        Precision::from_name(&job.precision).unwrap_or(if loaded.header.precision == "f32" {
+            Precision::F32
+        } else {
+            Precision::F64
+        });
     let threads = threads.unwrap_or(job.threads);
     if !quiet {
         eprintln!(

@@ -81,9 +81,12 @@ pub fn load(inputs: &Inputs) -> Result<(Scenario, String), ExitCode> {
 
 /// The precision flag if given, else the scenario's `precision`, else f64.
 pub fn precision_of(flag: Option<Precision>, scenario: &Scenario) -> Precision {
-    flag.unwrap_or(match scenario.precision.as_deref() {
-        Some("f32") => Precision::F32,
-        _ => Precision::F64,
+    flag.unwrap_or_else(|| {
+        scenario
+            .precision
+            .as_deref()
+            .and_then(Precision::from_name)
+            .unwrap_or(Precision::F64)
     })
 }
 
@@ -126,11 +129,7 @@ pub fn run(
         scenario: absolute,
         spacing: inputs.spacing,
         max_particles: inputs.max_particles,
-        precision: match precision {
-            Precision::F32 => "f32",
-            Precision::F64 => "f64",
-        }
-        .into(),
+        precision: precision.name().into(),
         until,
         threads,
         checkpoint_every,

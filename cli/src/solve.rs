@@ -26,12 +26,15 @@ pub enum SolveError {
 
 fn solve_typed<T: Real, const D: usize>(
     scene: &Scene,
-    opts: &RunOptions,
+    (opts, mixed): (&RunOptions, bool),
     from: Option<&Loaded>,
     on_build: &mut dyn FnMut(&str),
     progress: &mut (dyn FnMut(&Progress) + Send),
 ) -> Result<Outcome, SolveError> {
     let mut sim = build::<T, D>(scene).map_err(SolveError::Build)?;
+    if mixed {
+        sim.keep_positions_in_f64();
+    }
     let mut resumed;
     let opts = match from {
         Some(loaded) => {
@@ -50,7 +53,7 @@ fn solve_typed<T: Real, const D: usize>(
         sim.fluid.len(),
         sim.walls.len(),
         D,
-        T::NAME,
+        if mixed { "mixed" } else { T::NAME },
         sim.params.resolution.dp,
         sim.params.resolution.h(),
         sim.params.eos.c0.to_f64(),
@@ -79,10 +82,12 @@ pub fn with_types<J: TypedJob>(
     dimension: usize,
     job: J,
 ) -> Option<J::Output> {
+    // Mixed precision is f32 with the positions kept in f64, which only `solve` sets up: every
+    // other job runs it as f32.
     Some(match (precision, dimension) {
-        (Precision::F32, 2) => job.run::<f32, 2>(),
+        (Precision::F32 | Precision::Mixed, 2) => job.run::<f32, 2>(),
         (Precision::F64, 2) => job.run::<f64, 2>(),
-        (Precision::F32, 3) => job.run::<f32, 3>(),
+        (Precision::F32 | Precision::Mixed, 3) => job.run::<f32, 3>(),
         (Precision::F64, 3) => job.run::<f64, 3>(),
         _ => return None,
     })
@@ -92,6 +97,8 @@ pub fn with_types<J: TypedJob>(
 struct Solve<'a, 'b> {
     scene: &'a Scene,
     opts: &'a RunOptions,
+    /// Mixed precision: the positions kept in f64.
+    mixed: bool,
     from: Option<&'a Loaded>,
     on_build: &'b mut dyn FnMut(&str),
     progress: &'b mut (dyn FnMut(&Progress) + Send),
@@ -102,7 +109,7 @@ impl TypedJob for Solve<'_, '_> {
     fn run<T: Real, const D: usize>(self) -> Self::Output {
         solve_typed::<T, D>(
             self.scene,
-            self.opts,
+            (self.opts, self.mixed),
             self.from,
             self.on_build,
             self.progress,
@@ -122,6 +129,7 @@ pub fn solve(
     let job = Solve {
         scene,
         opts,
+        mixed: precision == Precision::Mixed,
         from,
         on_build,
         progress,

@@ -183,12 +183,14 @@ fn killed_and_resumed(name: &str, text: &str, precision: &str, every: &str) {
         );
     }
     let (a, b) = (json(&whole), json(&cut));
+    assert_eq!(a["precision"], precision, "run.json names the precision");
     for key in [
         "steps",
         "simulated_time",
         "fluid_particles",
         "status",
         "snapshots",
+        "precision",
     ] {
         assert_eq!(a[key], b[key], "run.json {key}");
     }
@@ -210,6 +212,8 @@ fn killed_and_resumed(name: &str, text: &str, precision: &str, every: &str) {
 fn a_killed_run_resumes_bitwise_identical_2d() {
     killed_and_resumed("2d", SCENE_2D, "f64", "0.04");
     killed_and_resumed("2d", SCENE_2D, "f32", "0.04");
+    // Mixed precision: the f64 positions are part of the state.
+    killed_and_resumed("2d", SCENE_2D, "mixed", "0.04");
 }
 
 #[test]
