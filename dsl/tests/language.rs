@@ -114,6 +114,8 @@ fn shapes_materials_gauges_profiles() {
     assert_eq!(sc.output.checkpoint_every, Some(30.0));
     assert_eq!(sc.numerics.cfl, 0.2);
     assert_eq!(s.precision.as_deref(), Some("f32"));
+    let mixed = ok(&format!("{BASE}water level 1 m\nprecision mixed\n"));
+    assert_eq!(mixed.precision.as_deref(), Some("mixed"));
     // The three closed sides; their thickness is the core's (`Scene::solid_walls`).
     assert_eq!(sc.domain_walls.len(), 3);
     assert!(sc.walls.is_empty());

@@ -63,7 +63,7 @@ impl Default for CompileOptions {
 pub struct Scenario {
     /// The scene for the core.
     pub scene: Scene,
-    /// Precision the scenario asks for ("f32" or "f64"), if it says.
+    /// Precision the scenario asks for ("f32", "f64" or "mixed"), if it says.
     pub precision: Option<String>,
     /// Defaults that were applied, for `check` to show.
     pub defaults: Vec<String>,
@@ -498,11 +498,11 @@ fn read<'i>(
                 let p = next()
                     .map(|p| (p.as_str().to_string(), span(&p)))
                     .unwrap_or_default();
-                if p.0 != "f32" && p.0 != "f64" {
+                if !["f32", "f64", "mixed"].contains(&p.0.as_str()) {
                     return cx.err(
                         p.1,
                         format!("unknown precision `{}`", p.0),
-                        "write `precision f32` or `precision f64`",
+                        "write `precision f32`, `precision f64` or `precision mixed` (f32 sums, f64 positions)",
                     );
                 }
                 precision = Some(p.0);
