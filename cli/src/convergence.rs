@@ -237,7 +237,18 @@ fn measure(
         let d = compare_series((tr, yr), (&tt, &yt), dp);
         let finite =
             |v: &[f64]| -> Vec<f64> { v.iter().copied().filter(|x| x.is_finite()).collect() };
-        let (fr, ft) = (finite(yr), finite(&yt));
+        // The run's crest and trough over the window the reference covers.
+        let (t0, t1) = (
+            tr.iter().copied().fold(f64::INFINITY, f64::min),
+            tr.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        );
+        let in_window: Vec<f64> = tt
+            .iter()
+            .zip(&yt)
+            .filter(|(t, _)| **t >= t0 && **t <= t1)
+            .map(|(_, y)| *y)
+            .collect();
+        let (fr, ft) = (finite(yr), finite(&in_window));
         if fr.is_empty() || ft.is_empty() {
             continue;
         }
