@@ -393,6 +393,8 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 }
                 grid.wrap_f64(h);
                 *x = h.map(T::of);
+                // A position just below a periodic end in f64 can round onto it in T.
+                grid.wrap(x);
             });
     }
 
