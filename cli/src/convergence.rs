@@ -472,11 +472,16 @@ pub fn study(s: &Settings<'_>, scene: &Scene) -> ExitCode {
             r.status
         );
     }
+    let model = if h0 > 0.0 {
+        "errors as C (dp^p - dp_ref^p)"
+    } else {
+        "errors as C dp^p against the record"
+    };
     for (p, a, b, o) in &orders {
         match o {
-            Some(o) => println!(
-                "observed order of convergence, {p}, dp {a} -> {b} m (errors as C (dp^p - dp_ref^p)): {o:.2}"
-            ),
+            Some(o) => {
+                println!("observed order of convergence, {p}, dp {a} -> {b} m ({model}): {o:.2}")
+            }
             None => println!(
                 "observed order of convergence, {p}, dp {a} -> {b} m: none (the errors do not fall with the spacing)"
             ),
