@@ -179,7 +179,8 @@ fn compare_reports_differences_with_a_verdict() {
 }
 
 /// `study convergence` of a tiny dam break: study.csv has its columns, one row per run, and
-/// the f64 error falls as the spacing is halved; study.png decodes at its size.
+/// the f64 error falls as the spacing is halved; study.png decodes at its size. Against the
+/// finest run: without the data folder the scenario's Martin & Moyce record is not found.
 #[test]
 fn the_convergence_study_of_a_tiny_case() {
     let d = tmp("study");
@@ -187,6 +188,7 @@ fn the_convergence_study_of_a_tiny_case() {
         .join("../scenarios")
         .join("dam-break-2d.sw");
     let out = bin()
+        .env_remove("SLIDEWAVE_DATA")
         .args(["study", "convergence"])
         .arg(&scenario)
         .args(["--spacings", "0.1,0.05,0.025", "--until", "0.3", "--out"])
@@ -199,6 +201,10 @@ fn the_convergence_study_of_a_tiny_case() {
         Some(0),
         "{text}{}",
         String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("reference: the finest run of the grid"),
+        "{text}"
     );
     assert!(
         text.contains("observed order of convergence, f64"),
