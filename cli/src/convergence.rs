@@ -22,7 +22,7 @@ use crate::compare::series::{Table, compare_series, interpolate};
 use crate::plot::chart::{self, Panel, Series};
 use crate::record::Record;
 use serde::Serialize;
-use slidewave_core::scene::Scene;
+use slidewave_core::scene::{Gauge, Scene};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode, Stdio};
 use std::time::{Duration, Instant};
@@ -188,8 +188,8 @@ fn run_targets(reference: &Table) -> Vec<Target> {
         .collect()
 }
 
-/// The targets of a laboratory record.
-fn record_targets(record: &Record, header: &[String]) -> Vec<Target> {
+/// The targets of a laboratory record of the scene's `gauges`.
+fn record_targets(record: &Record, gauges: &[Gauge]) -> Vec<Target> {
     record
         .series
         .iter()
@@ -197,7 +197,7 @@ fn record_targets(record: &Record, header: &[String]) -> Vec<Target> {
             times: s.times.clone(),
             values: s.values.clone(),
             csv: s.csv,
-            front: header.get(s.csv).is_some_and(|h| h.starts_with("front x")),
+            front: matches!(gauges.get(s.gauge), Some(Gauge::Front)),
         })
         .collect()
 }
@@ -395,12 +395,10 @@ pub fn study(s: &Settings<'_>, scene: &Scene) -> ExitCode {
             .file_name()
             .map_or(record.path.clone(), |n| n.to_string_lossy().to_string());
         let label = format!("the laboratory record {name}");
+        let targets = record_targets(record, &scene.output.gauges);
         for r in rows.iter_mut().filter(|r| r.status == "completed") {
             let dir = PathBuf::from(&r.dir);
-            let header = Table::read(&dir.join("gauges.csv")).map(|t| t.header);
-            let result =
-                header.and_then(|h| measure(r, &record_targets(record, &h), None, &dir, coarsest));
-            if let Err(e) = result {
+            if let Err(e) = measure(r, &targets, None, &dir, coarsest) {
                 r.status = format!("completed; not measured: {e}");
             }
         }

@@ -8,6 +8,8 @@ use slidewave_dsl::files::{read_data_file, read_record};
 /// One gauge of the record.
 #[derive(Clone, Debug)]
 pub struct RecordSeries {
+    /// The gauge (index into the scene's gauges).
+    pub gauge: usize,
     /// The gauge's column in gauges.csv (0 is time).
     pub csv: usize,
     /// Simulated time (s), increasing.
@@ -35,11 +37,8 @@ impl Record {
                 r.file
             ));
         };
-        let columns: Vec<usize> = std::iter::once(r.time_column)
-            .chain(r.gauges.iter().map(|g| g.record))
-            .collect();
         let rows = read_data_file(std::path::Path::new(path))
-            .and_then(|text| read_record(&text, &columns))
+            .and_then(|text| read_record(&text, &r.columns()))
             .map_err(|e| format!("cannot read the record {path}: {e}"))?;
         let mut rows: Vec<(f64, &[f64])> = rows
             .iter()
@@ -61,6 +60,7 @@ impl Record {
             .iter()
             .enumerate()
             .map(|(k, g)| RecordSeries {
+                gauge: g.gauge,
                 csv: g.csv,
                 times: rows.iter().map(|(t, _)| *t).collect(),
                 values: rows

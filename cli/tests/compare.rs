@@ -178,6 +178,19 @@ fn compare_reports_differences_with_a_verdict() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// Runs a study that must exit 0; its standard output.
+fn study_ok(mut cmd: Command) -> String {
+    let out = cmd.output().expect("runs");
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    text
+}
+
 /// `study convergence` of a tiny dam break: study.csv has its columns, one row per run, and
 /// the f64 error falls as the spacing is halved; study.png decodes at its size. Against the
 /// finest run: without the data folder the scenario's Martin & Moyce record is not found.
@@ -187,21 +200,13 @@ fn the_convergence_study_of_a_tiny_case() {
     let scenario = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../scenarios")
         .join("dam-break-2d.sw");
-    let out = bin()
-        .env_remove("SLIDEWAVE_DATA")
+    let mut cmd = bin();
+    cmd.env_remove("SLIDEWAVE_DATA")
         .args(["study", "convergence"])
         .arg(&scenario)
         .args(["--spacings", "0.1,0.05,0.025", "--until", "0.3", "--out"])
-        .arg(&d)
-        .output()
-        .expect("runs");
-    let text = String::from_utf8_lossy(&out.stdout).to_string();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{text}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+        .arg(&d);
+    let text = study_ok(cmd);
     assert!(
         text.contains("reference: the finest run of the grid"),
         "{text}"
@@ -330,8 +335,8 @@ fn a_study_against_a_record_measures_each_run_against_it() {
         }
     }
     std::fs::write(d.join("record.txt"), record).expect("record");
-    let out = bin()
-        .args(["study", "convergence"])
+    let mut cmd = bin();
+    cmd.args(["study", "convergence"])
         .arg(&scenario)
         .args([
             "--spacings",
@@ -342,16 +347,8 @@ fn a_study_against_a_record_measures_each_run_against_it() {
             "0.3",
         ])
         .arg("--out")
-        .arg(d.join("study"))
-        .output()
-        .expect("runs");
-    let text = String::from_utf8_lossy(&out.stdout).to_string();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{text}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+        .arg(d.join("study"));
+    let text = study_ok(cmd);
     assert!(text.contains("reference: the laboratory record"), "{text}");
     let csv = std::fs::read_to_string(d.join("study/study.csv")).expect("study.csv");
     let mut lines = csv.lines();

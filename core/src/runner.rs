@@ -45,7 +45,7 @@ pub struct RunOptions {
     /// The runner's position in the checkpoint the simulation was restored from: the run
     /// goes on from there, appending to the output folder's files.
     pub resume: Option<RunPosition>,
-    /// The scene's laboratory record, copied into run.json for `plot` and `compare`.
+    /// The scene's laboratory record, copied into run.json for `plot`.
     pub reference: Option<Reference>,
 }
 

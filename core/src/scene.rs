@@ -351,6 +351,15 @@ pub struct Reference {
     pub value_shift: f64,
 }
 
+impl Reference {
+    /// The record's columns to read (1-based): time first, then one per gauge it has.
+    pub fn columns(&self) -> Vec<usize> {
+        std::iter::once(self.time_column)
+            .chain(self.gauges.iter().map(|g| g.record))
+            .collect()
+    }
+}
+
 /// A gauge of a [`Reference`] and where its values are.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RecordColumn {

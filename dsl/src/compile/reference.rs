@@ -207,11 +207,8 @@ pub(super) fn reference(
     };
     let note = match locate(cx, &name) {
         Ok(path) => {
-            let columns: Vec<usize> = std::iter::once(time_column)
-                .chain(reference.gauges.iter().map(|g| g.record))
-                .collect();
             let rows = read_data_file(&path)
-                .and_then(|text| read_record(&text, &columns))
+                .and_then(|text| read_record(&text, &reference.columns()))
                 .or_else(|e| {
                     cx.err(
                         file_span.clone(),
