@@ -102,11 +102,17 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
         (0..D).map(|d| c[d] * self.strides[d]).sum()
     }
 
-    /// Counting sort of `positions` by cell.
+    /// Counting sort of `positions` by cell: particles ordered by cell, and by index within
+    /// a cell.
+    ///
+    /// That order is unique, so it does not depend on how the work is split: the cells are
+    /// cut into one contiguous range per thread, and each task counts, sums and scatters the
+    /// particles of its own range into its own part of `sorted` (it reads every particle's
+    /// cell twice, but zeroes and sums only its cells, which outnumber the particles in a
+    /// tank with air above the water). No phase of it is serial but the sum of one total
+    /// per task.
     pub fn rebuild(&mut self, positions: &[Vector<T, D>]) {
         let n = positions.len();
-        // The cell of every particle in parallel; the counting sort below is serial, and
-        // its order (stable within a cell) is what makes the sums thread-independent.
         let mut cell_of = std::mem::take(&mut self.cell_of);
         cell_of.clear();
         cell_of.par_extend(
@@ -115,22 +121,62 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
                 .with_min_len(1024)
                 .map(|x| self.cell_index(x) as u32),
         );
-        self.cell_of = cell_of;
-        self.cell_start.iter_mut().for_each(|c| *c = 0);
-        for &c in &self.cell_of {
-            self.cell_start[c as usize + 1] += 1;
-        }
-        for c in 0..self.cells() {
-            self.cell_start[c + 1] += self.cell_start[c];
-        }
+        let ncells = self.cells();
+        let per = ncells.div_ceil(rayon::current_num_threads().max(1)).max(1);
+        let (starts, end) = self.cell_start.split_at_mut(ncells);
+        // Per range: the count of each cell, turned into its start within the range.
+        let totals: Vec<u32> = starts
+            .par_chunks_mut(per)
+            .enumerate()
+            .map(|(k, local)| {
+                local.fill(0);
+                let c0 = k * per;
+                for &c in &cell_of {
+                    let j = (c as usize).wrapping_sub(c0);
+                    if j < local.len() {
+                        local[j] += 1;
+                    }
+                }
+                let mut run = 0u32;
+                for s in local.iter_mut() {
+                    let count = *s;
+                    *s = run;
+                    run += count;
+                }
+                run
+            })
+            .collect();
         self.sorted.resize(n, 0);
-        // Scatter with a running cursor per cell; reuse the last slot as scratch via a copy.
-        let mut cursor: Vec<u32> = self.cell_start[..self.cells()].to_vec();
-        for (i, &c) in self.cell_of.iter().enumerate() {
-            let slot = &mut cursor[c as usize];
-            self.sorted[*slot as usize] = i as u32;
-            *slot += 1;
+        let mut parts = Vec::with_capacity(totals.len());
+        let mut rest = &mut self.sorted[..];
+        let mut base = 0u32;
+        for &t in &totals {
+            let (part, tail) = std::mem::take(&mut rest).split_at_mut(t as usize);
+            parts.push((base, part));
+            rest = tail;
+            base += t;
         }
+        starts
+            .par_chunks_mut(per)
+            .zip(parts.into_par_iter())
+            .enumerate()
+            .for_each(|(k, (local, (base, out)))| {
+                let c0 = k * per;
+                // Scatter with the starts as cursors: each ends at the next cell's start.
+                for (i, &c) in cell_of.iter().enumerate() {
+                    let j = (c as usize).wrapping_sub(c0);
+                    if j < local.len() {
+                        out[local[j] as usize] = i as u32;
+                        local[j] += 1;
+                    }
+                }
+                for j in (1..local.len()).rev() {
+                    local[j] = local[j - 1] + base;
+                }
+                local[0] = base;
+            });
+        end[0] = n as u32;
+        self.cell_of = cell_of;
     }
 
     /// Particle indices in cell order (a permutation for reordering the particle store).
@@ -389,6 +435,44 @@ mod tests {
             check::<f64, 2>(seed, false, true);
             check::<f64, 3>(seed, true, true);
             check::<f32, 2>(seed, true, true);
+        }
+    }
+
+    /// The sort in one range per thread gives the unique (cell, index) order, the same for
+    /// any thread count, and the cell starts that go with it.
+    #[test]
+    fn the_sort_is_by_cell_then_index_for_any_thread_count() {
+        let mut rng = Rng(7);
+        // Some particles outside the box land in its edge cells.
+        let pos: Vec<Vector<f64, 2>> = (0..2000)
+            .map(|_| Vector::<f64, 2>::from_fn(|_, _| -0.1 + 1.2 * rng.next()))
+            .collect();
+        let sorted_with = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("a pool");
+            let mut grid = CellGrid::<f64, 2>::new(&[0.0; 2], &[1.0; 2], &[false; 2], 0.13);
+            pool.install(|| grid.rebuild(&pos));
+            (grid.sorted.clone(), grid.cell_start.clone())
+        };
+        let mut grid = CellGrid::<f64, 2>::new(&[0.0; 2], &[1.0; 2], &[false; 2], 0.13);
+        let mut expected: Vec<(usize, u32)> = pos
+            .iter()
+            .enumerate()
+            .map(|(i, x)| (grid.cell_index(x), i as u32))
+            .collect();
+        expected.sort_unstable();
+        let expected_order: Vec<u32> = expected.iter().map(|e| e.1).collect();
+        grid.rebuild(&pos);
+        for c in 0..grid.cells() {
+            let members = &grid.sorted[grid.cell_start[c] as usize..grid.cell_start[c + 1] as usize];
+            assert!(members.iter().all(|&i| grid.cell_index(&pos[i as usize]) == c));
+        }
+        for threads in [1, 2, 3, 8] {
+            let (order, starts) = sorted_with(threads);
+            assert_eq!(order, expected_order, "{threads} threads");
+            assert_eq!(starts, grid.cell_start, "{threads} threads");
         }
     }
 }
