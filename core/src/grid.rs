@@ -466,8 +466,13 @@ mod tests {
         let expected_order: Vec<u32> = expected.iter().map(|e| e.1).collect();
         grid.rebuild(&pos);
         for c in 0..grid.cells() {
-            let members = &grid.sorted[grid.cell_start[c] as usize..grid.cell_start[c + 1] as usize];
-            assert!(members.iter().all(|&i| grid.cell_index(&pos[i as usize]) == c));
+            let members =
+                &grid.sorted[grid.cell_start[c] as usize..grid.cell_start[c + 1] as usize];
+            assert!(
+                members
+                    .iter()
+                    .all(|&i| grid.cell_index(&pos[i as usize]) == c)
+            );
         }
         for threads in [1, 2, 3, 8] {
             let (order, starts) = sorted_with(threads);
