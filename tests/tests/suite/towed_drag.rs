@@ -32,15 +32,25 @@
 //! | towed | 0.01 m | 44.1 | 43.3 | 17.0 |
 //! | mound on the bed, towed | 0.02 m | 38.9 | 40.8 | 23.7 |
 //! | ellipse b by T, 0.1 m above the bed, towed | 0.02 m | 55.7 | 55.5 | 24.1 |
+//! | towed, no density diffusion (delta 0, default 0.1) | 0.02 m | 52.6 | 51.4 | 26.8 |
+//! | towed, sound speed factor 20 (default 10) | 0.02 m | 56.1 | 55.2 | 28.1 |
+//! | towed, h = 2 dp (default 1.5 dp) | 0.02 m | 62.9 | 62.8 | 35.5 |
+//! | towed, shell fitted to the outline | 0.02 m | 48.1 | 47.7 | 24.2 |
+//! | ellipse, towed, shell fitted to the outline | 0.02 m | 43.8 | 42.6 | 23.2 |
 //!
 //! So the moving body's coupling is not where the drag comes from: towed and held agree to
 //! 2%, and neither a weaker backstop (more particles come within its range and it carries
 //! the same push: it transmits the front's pressure, it does not add to it), the artificial
-//! viscosity nor shifting changes it by more than 4%. The drag is that of the SPH flow past
-//! the body: 1.83 times 0.5 rho U^2 T at 0.02 m (4 spacings across the body) and 1.49 at
-//! 0.01 m, and a smooth ellipse of the same length and thickness takes as much as the mound
-//! with its thin rims. The laboratory's law implies a drag coefficient of about 0.17 on the
-//! 3D slide's frontal area (13.7 N at 1.70 m/s over 0.68 m x 0.082 m).
+//! viscosity, shifting, the density diffusion nor the sound speed changes it by more than 4%
+//! (a longer kernel raises it by 16%). The drag is that of the SPH flow past the body: 1.83
+//! times 0.5 rho U^2 T at 0.02 m (4 spacings across the body) and 1.49 at 0.01 m, and a
+//! smooth ellipse of the same length and thickness takes as much as the mound with its thin
+//! rims. The lattice's staircase is a part of it: a shell whose layers follow the outline
+//! ([`fit_shell`], built here, not by the builder) takes 11% (mound) and 21% (ellipse) less.
+//! The wall terms carry no artificial viscosity and the laminar one is tiny at water's
+//! viscosity, so the body is free-slip in effect: the drag is pressure, not friction. The
+//! laboratory's law implies a drag coefficient of about 0.17 on the 3D slide's frontal area
+//! (13.7 N at 1.70 m/s over 0.68 m x 0.082 m).
 
 use slidewave_core::physics::pair::repulsion;
 use slidewave_core::real::Vector;
@@ -61,8 +71,28 @@ enum Outline {
     Ellipse,
 }
 
-/// The outline with its lowest point `lift` above the bed and its middle at `x_mid` (m).
-fn polygon(outline: Outline, x_mid: f64, lift: f64) -> String {
+/// The towed body: its outline, the height of its lowest point above the bed (m), and whether
+/// its shell follows the outline ([`fit_shell`]) or is the builder's lattice points.
+#[derive(Clone, Copy, Debug)]
+struct Towed {
+    outline: Outline,
+    lift: f64,
+    fitted: bool,
+}
+
+impl Towed {
+    fn lattice(outline: Outline, lift: f64) -> Self {
+        Towed {
+            outline,
+            lift,
+            fitted: false,
+        }
+    }
+}
+
+/// The outline's vertices with its lowest point `lift` above the bed and its middle at
+/// `x_mid` (m).
+fn outline_points(outline: Outline, x_mid: f64, lift: f64) -> Vec<(f64, f64)> {
     let n = 40;
     let mut pts = Vec::new();
     match outline {
@@ -82,10 +112,57 @@ fn polygon(outline: Outline, x_mid: f64, lift: f64) -> String {
             }
         }
     }
-    pts.iter()
+    pts
+}
+
+/// The outline as the polygon of the language.
+fn polygon(outline: Outline, x_mid: f64, lift: f64) -> String {
+    outline_points(outline, x_mid, lift)
+        .iter()
         .map(|(x, z)| format!("({x:.6}, {z:.6})"))
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+/// A body-fitted shell, for this test only: every shell particle of the body moves off the
+/// lattice onto the layer that follows the outline `pts` at (k + 1/2) dp inside it, where k
+/// is the number of whole spacings between the particle and the outline. The builder's shell is
+/// lattice points, so a sloping surface is a staircase of steps a spacing high; this asks
+/// how much of the drag the steps make. (The layers are not evenly filled: where the
+/// outline is oblique to the lattice the particles along it are closer than a spacing.)
+fn fit_shell<T: Real>(sim: &mut Simulation<T, 2>, pts: &[(f64, f64)], dp: f64) {
+    let b = &mut sim.bodies[0];
+    let n = pts.len();
+    for k in 0..b.len() - b.keel {
+        let x = sim.walls.pos[b.first + k].map(|c| c.to_f64());
+        let (mut dist, mut near) = (f64::INFINITY, (0.0, 0.0));
+        for i in 0..n {
+            let (p, q) = (pts[i], pts[(i + 1) % n]);
+            let (ex, ez) = (q.0 - p.0, q.1 - p.1);
+            let l2 = ex * ex + ez * ez;
+            let t = if l2 > 0.0 {
+                (((x[0] - p.0) * ex + (x[1] - p.1) * ez) / l2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let c = (p.0 + t * ex, p.1 + t * ez);
+            let d = (x[0] - c.0).hypot(x[1] - c.1);
+            if d < dist {
+                (dist, near) = (d, c);
+            }
+        }
+        if dist <= 1e-12 * dp {
+            continue;
+        }
+        let depth = ((dist / dp).floor() + 0.5) * dp;
+        let to = [
+            near.0 + (x[0] - near.0) / dist * depth,
+            near.1 + (x[1] - near.1) / dist * depth,
+        ];
+        b.local[k].x += to[0] - x[0];
+        b.local[k].y += to[1] - x[1];
+        sim.walls.pos[b.first + k] = Vector::<T, 2>::new(T::of(to[0]), T::of(to[1]));
+    }
 }
 
 /// The tank (`length` m long, periodic along x, 0.4 m of water) with the body at x = 1 m,
@@ -158,14 +235,21 @@ struct Drag {
 /// averages over `window` (s).
 fn drag<T: Real>(
     dp: f64,
-    outline: Outline,
-    lift: f64,
+    body: Towed,
     towed: bool,
     (length, window): (f64, [f64; 2]),
     extra: &str,
 ) -> Drag {
+    let Towed {
+        outline,
+        lift,
+        fitted,
+    } = body;
     let speed = if towed { U } else { 0.0 };
     let mut sim = build::<T, 2>(&scene(dp, outline, lift, length, speed, extra)).expect("builds");
+    if fitted {
+        fit_shell(&mut sim, &outline_points(outline, 1.0, lift), dp);
+    }
     if !towed {
         for v in sim.fluid.vel.iter_mut() {
             v[0] = T::of(-U);
@@ -210,8 +294,9 @@ fn drag<T: Real>(
         backstop: stop / samples.max(1) as f64,
     };
     eprintln!(
-        "| {outline:?} {lift} m above the bed, {} | {} | {dp} m | {extra} | {:.1} | {:.1} | {:.1} | {:.0} s |",
+        "| {outline:?} {lift} m above the bed, {}{} | {} | {dp} m | {extra} | {:.1} | {:.1} | {:.1} | {:.0} s |",
         if towed { "towed" } else { "held, water at -U" },
+        if fitted { ", fitted shell" } else { "" },
         T::NAME,
         d.body,
         d.fluid,
@@ -229,8 +314,9 @@ fn drag<T: Real>(
 /// by a fifth more than a held one.
 fn galilean_pair<T: Real>() {
     let setup = (2.5, [0.6, 1.0]);
-    let towed = drag::<T>(0.02, Outline::Mound, 0.1, true, setup, "");
-    let held = drag::<T>(0.02, Outline::Mound, 0.1, false, setup, "");
+    let mound = Towed::lattice(Outline::Mound, 0.1);
+    let towed = drag::<T>(0.02, mound, true, setup, "");
+    let held = drag::<T>(0.02, mound, false, setup, "");
     let gap = (towed.body - held.body).abs() / held.body;
     assert!(towed.body > 0.0 && held.body > 0.0, "{towed:?} {held:?}");
     assert!(
@@ -254,32 +340,25 @@ fn a_towed_and_a_held_slide_take_the_same_drag_f32() {
 /// The doc's table: every candidate that was named for the free slide's slowness, towed over
 /// 1.0-1.5 s in a 4 m tank.
 #[test]
-#[ignore = "for the note: the drag table (about 8 minutes on two cores)"]
+#[ignore = "for the note: the drag table (4 to 9 minutes on two cores)"]
 fn towed_slide_drag_table() {
     let setup = (4.0, [1.0, 1.5]);
-    let mound = Outline::Mound;
-    let base = drag::<f64>(0.02, mound, 0.1, true, setup, "");
-    drag::<f64>(0.02, mound, 0.1, false, setup, "");
-    drag::<f64>(0.02, mound, 0.1, true, setup, "set shifting off");
-    drag::<f64>(
-        0.02,
-        mound,
-        0.1,
-        true,
-        setup,
-        "set artificial_viscosity 0.001",
-    );
-    let soft = drag::<f64>(
-        0.02,
-        mound,
-        0.1,
-        true,
-        setup,
-        "set wall_repulsion 1 m/s * 1 m/s",
-    );
-    let fine = drag::<f64>(0.01, mound, 0.1, true, setup, "");
-    drag::<f64>(0.02, mound, 0.0, true, setup, "");
-    drag::<f64>(0.02, Outline::Ellipse, 0.1, true, setup, "");
+    let mound = Towed::lattice(Outline::Mound, 0.1);
+    let ellipse = Towed::lattice(Outline::Ellipse, 0.1);
+    let base = drag::<f64>(0.02, mound, true, setup, "");
+    drag::<f64>(0.02, mound, false, setup, "");
+    drag::<f64>(0.02, mound, true, setup, "set shifting off");
+    drag::<f64>(0.02, mound, true, setup, "set artificial_viscosity 0.001");
+    let soft = drag::<f64>(0.02, mound, true, setup, "set wall_repulsion 1 m/s * 1 m/s");
+    let fine = drag::<f64>(0.01, mound, true, setup, "");
+    drag::<f64>(0.02, Towed::lattice(Outline::Mound, 0.0), true, setup, "");
+    let ellipse_drag = drag::<f64>(0.02, ellipse, true, setup, "");
+    drag::<f64>(0.02, mound, true, setup, "set delta 0");
+    drag::<f64>(0.02, mound, true, setup, "set sound_speed_factor 20");
+    drag::<f64>(0.02, mound, true, setup, "smoothing 2.0");
+    let fitted = |t: Towed| Towed { fitted: true, ..t };
+    drag::<f64>(0.02, fitted(mound), true, setup, "");
+    let ellipse_fitted = drag::<f64>(0.02, fitted(ellipse), true, setup, "");
     // An eight times weaker backstop leaves the drag within 10%: it is not the cause.
     assert!(
         (soft.body - base.body).abs() <= 0.1 * base.body,
@@ -287,4 +366,9 @@ fn towed_slide_drag_table() {
     );
     // Refining lowers it.
     assert!(fine.body < base.body, "{fine:?} {base:?}");
+    // A shell that follows the outline lowers it, but by a fifth, not to the laboratory's.
+    assert!(
+        ellipse_fitted.body < ellipse_drag.body && ellipse_fitted.body > 0.5 * ellipse_drag.body,
+        "{ellipse_fitted:?} {ellipse_drag:?}"
+    );
 }
