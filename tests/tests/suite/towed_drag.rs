@@ -17,6 +17,9 @@
 //! - **The drag itself** (ignored, for the note): the mean force over a window, against the
 //!   repulsive backstop's share of it, the spacing, the shape and the settings that were
 //!   candidates for the cause.
+//! - **A reference** (ignored): a cylinder towed at Re = 20, where the flow is steady and
+//!   viscous, against the published drag of a cylinder in an unbounded stream
+//!   ([`towed_cylinder_drag_at_re_20`]).
 //!
 //! Measured by the ignored test (f64, 4 m tank, the mean over 1.0-1.5 s, N/m; body: the
 //! fluid's force on the body, weighted by each step's dt; fluid: the water's own x-momentum
@@ -370,5 +373,100 @@ fn towed_slide_drag_table() {
     assert!(
         ellipse_fitted.body < ellipse_drag.body && ellipse_fitted.body > 0.5 * ellipse_drag.body,
         "{ellipse_fitted:?} {ellipse_drag:?}"
+    );
+}
+
+/// A cylinder of diameter 0.1 m towed at 0.5 m/s at Re = U D / nu = 20 (water 2.5 Pa s, the
+/// implicit viscous step), its centre 0.5 m above the bed under 1.0 m of water, in a 3 m tank
+/// periodic along x, from rest at full speed. Returns Cd = drag / (0.5 rho (U - u)^2 D) over
+/// `window` (s), with u the water's mean drift along x (the periodic tank's water gains the
+/// momentum the body loses; 0.02 m/s by 1.5 s).
+fn towed_cylinder(dp: f64, window: [f64; 2]) -> f64 {
+    let (u, d, rho) = (0.5, 0.1, 1000.0);
+    let n = 48;
+    let outline: Vec<String> = (0..n)
+        .map(|i| {
+            let th = 2.0 * std::f64::consts::PI * i as f64 / n as f64;
+            format!(
+                "({:.6}, {:.6})",
+                1.0 + 0.5 * d * th.cos(),
+                0.5 + 0.5 * d * th.sin()
+            )
+        })
+        .collect();
+    let src = format!(
+        "scenario \"towed-cylinder\"\ndimension 2\nspacing {dp} m\nduration {} s\n\
+         domain (0, 0) (3 m, 1.2 m) walls bottom\nwater level 1.0 m\n\
+         material water {{ newtonian density 1000 kg/m3 viscosity 2.5 Pa.s }}\n\
+         material cylinder {{ rigid density 2400 kg/m3 }}\n\
+         slide cylinder polygon {} {{\n    moves along (1, 0) by law a0 2 m/s2 terminal {u} m/s\n}}\n\
+         set viscosity implicit\nset max_speed 1 m/s\n",
+        window[1],
+        outline.join(" ")
+    );
+    let mut scene = match slidewave_dsl::compile(&src, &slidewave_dsl::CompileOptions::default()) {
+        Ok(s) => s.scene,
+        Err(e) => panic!("{}", e.render("towed-cylinder", &src, false)),
+    };
+    scene.periodic = vec![true, false];
+    scene.bodies[0].motion = BodyMotion::Prescribed {
+        direction: vec![1.0, 0.0],
+        law: PrescribedLaw::Series {
+            time: vec![0.0, 10.0],
+            displacement: vec![0.0, 10.0 * u],
+        },
+    };
+    let mut sim = build::<f64, 2>(&scene).expect("builds");
+    let clock = std::time::Instant::now();
+    let water: f64 = sim.fluid.mass.iter().sum();
+    let (mut impulse, mut dynamic) = (0.0, 0.0);
+    while sim.time < window[1] - 1e-12 {
+        let until = if sim.time < window[0] - 1e-12 {
+            window[0]
+        } else {
+            window[1]
+        };
+        let dt = sim.step(until).expect("the run stops");
+        if sim.time > window[0] + 1e-12 {
+            let drift = sim
+                .fluid
+                .mass
+                .iter()
+                .zip(&sim.fluid.vel)
+                .map(|(m, v)| m * v[0])
+                .sum::<f64>()
+                / water;
+            impulse -= sim.bodies[0].force[0] * dt;
+            dynamic += 0.5 * rho * (u - drift).powi(2) * d * dt;
+        }
+    }
+    let cd = impulse / dynamic;
+    eprintln!(
+        "| cylinder, Re 20 | D / dp = {:.0} | {:.1}-{:.1} s | Cd {cd:.3} | {:.0} s |",
+        d / dp,
+        window[0],
+        window[1],
+        clock.elapsed().as_secs_f64()
+    );
+    cd
+}
+
+/// A reference for the drag itself, at a Reynolds number where the flow is steady and
+/// resolved: the cylinder of [`towed_cylinder`] at D / dp = 10 and 20, against Cd = 2.05 for
+/// a cylinder in an unbounded stream at Re = 20 (Dennis & Chang 1970, J. Fluid Mech. 42:
+/// 471-489: 2.045; Tritton 1959 measured about 2.1). The bed and the surface 5 D from the
+/// cylinder raise its drag by an amount not computed here, which is why the bound is 25%.
+/// Measured (mean over 1.0-1.5 s, about 7.5 diameters travelled): 3.235 at D / dp = 10 and
+/// 3.065 at 20 (-5%), so the drag falls with the spacing but stays half as high again as the
+/// unbounded reference.
+#[test]
+#[ignore = "does not match yet: Cd 3.235 (D / dp 10) and 3.065 (D / dp 20) at Re 20 against 2.05 unbounded; 15 minutes on two cores"]
+fn towed_cylinder_drag_at_re_20() {
+    let coarse = towed_cylinder(0.01, [1.0, 1.5]);
+    let fine = towed_cylinder(0.005, [1.0, 1.5]);
+    assert!(fine < coarse, "D/dp 20: {fine:.3}, 10: {coarse:.3}");
+    assert!(
+        (fine - 2.05).abs() <= 0.25 * 2.05,
+        "Cd {fine:.3} against 2.05"
     );
 }
