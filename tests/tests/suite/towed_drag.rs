@@ -186,13 +186,18 @@ fn scene(
          slide slide polygon {} {{\n    moves along (1, 0) by law a0 2 m/s2 terminal {U} m/s\n}}\n{extra}\n",
         polygon(outline, 1.0, lift),
     );
-    let mut scene = match slidewave_dsl::compile(&src, &slidewave_dsl::CompileOptions::default()) {
+    towed_tank(&src, speed)
+}
+
+/// Compiles a towing tank's scenario `src` (one body, moved by a law) and makes it periodic
+/// along x, with the body at a constant `speed` from t = 0: a two-point series, as the held
+/// frame's water has (the language's law starts smoothly and is replaced).
+fn towed_tank(src: &str, speed: f64) -> slidewave_core::Scene {
+    let mut scene = match slidewave_dsl::compile(src, &slidewave_dsl::CompileOptions::default()) {
         Ok(s) => s.scene,
-        Err(e) => panic!("{}", e.render("towed", &src, false)),
+        Err(e) => panic!("{}", e.render("towed", src, false)),
     };
     scene.periodic = vec![true, false];
-    // A constant speed from t = 0, as the held frame's water has: a two-point series (the
-    // language's law above starts smoothly and is replaced).
     scene.bodies[0].motion = BodyMotion::Prescribed {
         direction: vec![1.0, 0.0],
         law: PrescribedLaw::Series {
@@ -404,19 +409,7 @@ fn towed_cylinder(dp: f64, window: [f64; 2]) -> f64 {
         window[1],
         outline.join(" ")
     );
-    let mut scene = match slidewave_dsl::compile(&src, &slidewave_dsl::CompileOptions::default()) {
-        Ok(s) => s.scene,
-        Err(e) => panic!("{}", e.render("towed-cylinder", &src, false)),
-    };
-    scene.periodic = vec![true, false];
-    scene.bodies[0].motion = BodyMotion::Prescribed {
-        direction: vec![1.0, 0.0],
-        law: PrescribedLaw::Series {
-            time: vec![0.0, 10.0],
-            displacement: vec![0.0, 10.0 * u],
-        },
-    };
-    let mut sim = build::<f64, 2>(&scene).expect("builds");
+    let mut sim = build::<f64, 2>(&towed_tank(&src, u)).expect("builds");
     let clock = std::time::Instant::now();
     let water: f64 = sim.fluid.mass.iter().sum();
     let (mut impulse, mut dynamic) = (0.0, 0.0);
