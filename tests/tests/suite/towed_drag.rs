@@ -17,9 +17,10 @@
 //! - **The drag itself** (ignored, for the note): the mean force over a window, against the
 //!   repulsive backstop's share of it, the spacing, the shape and the settings that were
 //!   candidates for the cause.
-//! - **A reference** (ignored): a cylinder towed at Re = 20, where the flow is steady and
-//!   viscous, against the published drag of a cylinder in an unbounded stream
-//!   ([`towed_cylinder_drag_at_re_20`]).
+//! - **A reference** (ignored): a cylinder towed at Re = 20, where the flow is viscous and
+//!   resolved, against the published drag of a cylinder in an unbounded steady stream
+//!   ([`towed_cylinder_drag_at_re_20`]), and what its drag depends on: the confinement, the
+//!   sound speed and the water's pressure around it ([`towed_cylinder_against_depth`]).
 //!
 //! Measured by the ignored test (f64, 4 m tank, the mean over 1.0-1.5 s, N/m; body: the
 //! fluid's force on the body, weighted by each step's dt; fluid: the water's own x-momentum
@@ -40,20 +41,30 @@
 //! | towed, h = 2 dp (default 1.5 dp) | 0.02 m | 62.9 | 62.8 | 35.5 |
 //! | towed, shell fitted to the outline | 0.02 m | 48.1 | 47.7 | 24.2 |
 //! | ellipse, towed, shell fitted to the outline | 0.02 m | 43.8 | 42.6 | 23.2 |
+//! | towed, under 1.4 m of water (the surface 1.22 m above the top) | 0.02 m | 53.7 | 42.3 | 12.4 |
+//! | towed, started by the law (2 m/s2, 98% of U by 1.0 s) | 0.02 m | 50.0 | 49.5 | 14.2 |
+//! | ellipse, started by the law | 0.02 m | 58.3 | 56.9 | 16.6 |
+//! | plate 0.4 m long, T thick, 0.16 m above the bed | 0.02 m | 58.2 | 58.5 | 19.7 |
+//! | plate 1.2 m long | 0.02 m | 59.0 | 58.5 | 10.4 |
+//!
+//! And against the spacing (the Galilean pair's 2.5 m tank, 0.6-1.0 s): 53.4, 41.8 and
+//! 37.0 N/m at 0.02, 0.01 and 0.005 m (4, 8 and 16 spacings across the body).
 //!
 //! So the moving body's coupling is not where the drag comes from: towed and held agree to
 //! 2%, and neither a weaker backstop (more particles come within its range and it carries
 //! the same push: it transmits the front's pressure, it does not add to it), the artificial
-//! viscosity, shifting, the density diffusion nor the sound speed changes it by more than 4%
-//! (a longer kernel raises it by 16%). The drag is that of the SPH flow past the body: 1.83
-//! times 0.5 rho U^2 T at 0.02 m (4 spacings across the body) and 1.49 at 0.01 m, and a
-//! smooth ellipse of the same length and thickness takes as much as the mound with its thin
-//! rims. The lattice's staircase is a part of it: a shell whose layers follow the outline
+//! viscosity, shifting, the density diffusion, the sound speed, the depth nor a smooth start
+//! changes it by more than 8% (a longer kernel raises it by 16%). The drag is that of the SPH
+//! flow past the body, and it does not depend on the body's shape: a smooth ellipse, the
+//! mound with its thin rims and a blunt plate take within 10% of one another. It is in the
+//! ends, not the faces: three times the plate's length adds 0.8 N/m, within the runs' scatter
+//! (a smooth plate's friction would be 0.8 to 2.6 N/m there). It falls with the spacing by 22%
+//! and then 11% per halving; extrapolated (Richardson, from the three spacings) it tends to
+//! about 34 N/m, 1.1 times 0.5 rho U^2 T, which is a bluff body's drag, not a streamlined
+//! one's. The lattice's staircase is a part of it: a shell whose layers follow the outline
 //! ([`fit_shell`], built here, not by the builder) takes 11% (mound) and 21% (ellipse) less.
-//! The wall terms carry no artificial viscosity and the laminar one is tiny at water's
-//! viscosity, so the body is free-slip in effect: the drag is pressure, not friction. The
-//! laboratory's law implies a drag coefficient of about 0.17 on the 3D slide's frontal area
-//! (13.7 N at 1.70 m/s over 0.68 m x 0.082 m).
+//! The laboratory's law implies a drag coefficient of about 0.17 on the 3D slide's frontal
+//! area (13.7 N at 1.70 m/s over 0.68 m x 0.082 m).
 
 use slidewave_core::physics::pair::repulsion;
 use slidewave_core::real::Vector;
@@ -72,6 +83,8 @@ enum Outline {
     Mound,
     /// An ellipse b by T.
     Ellipse,
+    /// A rectangle `length` m long and T thick, aligned with the motion.
+    Plate { length: f64 },
 }
 
 /// The towed body: its outline, the height of its lowest point above the bed (m), and whether
@@ -81,6 +94,11 @@ struct Towed {
     outline: Outline,
     lift: f64,
     fitted: bool,
+    /// The water's depth (m; 0.4 unless said).
+    water: f64,
+    /// The body starts by the language's law (a0 2 m/s2 to U, ln cosh) instead of at U at
+    /// once (towed bodies only).
+    smooth_start: bool,
 }
 
 impl Towed {
@@ -89,6 +107,8 @@ impl Towed {
             outline,
             lift,
             fitted: false,
+            water: 0.4,
+            smooth_start: false,
         }
     }
 }
@@ -113,6 +133,15 @@ fn outline_points(outline: Outline, x_mid: f64, lift: f64) -> Vec<(f64, f64)> {
                 let (a, c) = (0.5 * B, 0.5 * T_SLIDE);
                 pts.push((x_mid + a * th.cos(), lift + c + c * th.sin()));
             }
+        }
+        Outline::Plate { length } => {
+            let (l, r) = (x_mid - 0.5 * length, x_mid + 0.5 * length);
+            pts.extend([
+                (l, lift),
+                (r, lift),
+                (r, lift + T_SLIDE),
+                (l, lift + T_SLIDE),
+            ]);
         }
     }
     pts
@@ -168,22 +197,22 @@ fn fit_shell<T: Real>(sim: &mut Simulation<T, 2>, pts: &[(f64, f64)], dp: f64) {
     }
 }
 
-/// The tank (`length` m long, periodic along x, 0.4 m of water) with the body at x = 1 m,
+/// The tank (`length` m long, periodic along x, `water` m of water) with the body at x = 1 m,
 /// moving at a constant `speed` from t = 0; `extra` lines go at the end of the scenario.
 fn scene(
     dp: f64,
-    outline: Outline,
-    lift: f64,
+    (outline, lift, water): (Outline, f64, f64),
     length: f64,
-    speed: f64,
+    speed: Option<f64>,
     extra: &str,
 ) -> slidewave_core::Scene {
     let src = format!(
         "scenario \"towed-slide\"\ndimension 2\nspacing {dp} m\nduration 2 s\n\
-         domain (0, 0) ({length} m, 0.5 m) walls bottom\nwater level 0.4 m\n\
+         domain (0, 0) ({length} m, {} m) walls bottom\nwater level {water} m\n\
          material water {{ newtonian density 1000 kg/m3 viscosity 1.0e-3 Pa.s }}\n\
          material slide {{ rigid density 2400 kg/m3 }}\n\
          slide slide polygon {} {{\n    moves along (1, 0) by law a0 2 m/s2 terminal {U} m/s\n}}\n{extra}\n",
+        water + 0.1,
         polygon(outline, 1.0, lift),
     );
     towed_tank(&src, speed)
@@ -192,12 +221,15 @@ fn scene(
 /// Compiles a towing tank's scenario `src` (one body, moved by a law) and makes it periodic
 /// along x, with the body at a constant `speed` from t = 0: a two-point series, as the held
 /// frame's water has (the language's law starts smoothly and is replaced).
-fn towed_tank(src: &str, speed: f64) -> slidewave_core::Scene {
+fn towed_tank(src: &str, speed: Option<f64>) -> slidewave_core::Scene {
     let mut scene = match slidewave_dsl::compile(src, &slidewave_dsl::CompileOptions::default()) {
         Ok(s) => s.scene,
         Err(e) => panic!("{}", e.render("towed", src, false)),
     };
     scene.periodic = vec![true, false];
+    let Some(speed) = speed else {
+        return scene;
+    };
     scene.bodies[0].motion = BodyMotion::Prescribed {
         direction: vec![1.0, 0.0],
         law: PrescribedLaw::Series {
@@ -252,9 +284,16 @@ fn drag<T: Real>(
         outline,
         lift,
         fitted,
+        water,
+        smooth_start,
     } = body;
-    let speed = if towed { U } else { 0.0 };
-    let mut sim = build::<T, 2>(&scene(dp, outline, lift, length, speed, extra)).expect("builds");
+    let speed = match (towed, smooth_start) {
+        (true, true) => None,
+        (true, false) => Some(U),
+        (false, _) => Some(0.0),
+    };
+    let mut sim =
+        build::<T, 2>(&scene(dp, (outline, lift, water), length, speed, extra)).expect("builds");
     if fitted {
         fit_shell(&mut sim, &outline_points(outline, 1.0, lift), dp);
     }
@@ -302,9 +341,10 @@ fn drag<T: Real>(
         backstop: stop / samples.max(1) as f64,
     };
     eprintln!(
-        "| {outline:?} {lift} m above the bed, {}{} | {} | {dp} m | {extra} | {:.1} | {:.1} | {:.1} | {:.0} s |",
+        "| {outline:?} {lift} m above the bed under {water} m, {}{}{} | {} | {dp} m | {extra} | {:.1} | {:.1} | {:.1} | {:.0} s |",
         if towed { "towed" } else { "held, water at -U" },
         if fitted { ", fitted shell" } else { "" },
+        if smooth_start { ", smooth start" } else { "" },
         T::NAME,
         d.body,
         d.fluid,
@@ -382,11 +422,17 @@ fn towed_slide_drag_table() {
 }
 
 /// A cylinder of diameter 0.1 m towed at 0.5 m/s at Re = U D / nu = 20 (water 2.5 Pa s, the
-/// implicit viscous step), its centre 0.5 m above the bed under 1.0 m of water, in a 3 m tank
-/// periodic along x, from rest at full speed. Returns Cd = drag / (0.5 rho (U - u)^2 D) over
-/// `window` (s), with u the water's mean drift along x (the periodic tank's water gains the
-/// momentum the body loses; 0.02 m/s by 1.5 s).
-fn towed_cylinder(dp: f64, window: [f64; 2]) -> f64 {
+/// implicit viscous step), its centre half way up `depth` m of water (1.0 m: 5 D from the bed
+/// and from the surface), in a 3 m tank periodic along x, from rest at full speed. Returns
+/// Cd = drag / (0.5 rho (U - u)^2 D) over `window` (s), with u the water's mean drift along x
+/// (the periodic tank's water gains the momentum the body loses; 0.02 m/s by 1.5 s).
+fn towed_cylinder(dp: f64, depth: f64, window: [f64; 2]) -> f64 {
+    towed_cylinder_at(dp, (depth, 0.5 * depth), "", window)
+}
+
+/// [`towed_cylinder`] with its centre `centre` m above the bed and `extra` lines at the end
+/// of the scenario.
+fn towed_cylinder_at(dp: f64, (depth, centre): (f64, f64), extra: &str, window: [f64; 2]) -> f64 {
     let (u, d, rho) = (0.5, 0.1, 1000.0);
     let n = 48;
     let outline: Vec<String> = (0..n)
@@ -395,21 +441,22 @@ fn towed_cylinder(dp: f64, window: [f64; 2]) -> f64 {
             format!(
                 "({:.6}, {:.6})",
                 1.0 + 0.5 * d * th.cos(),
-                0.5 + 0.5 * d * th.sin()
+                centre + 0.5 * d * th.sin()
             )
         })
         .collect();
     let src = format!(
         "scenario \"towed-cylinder\"\ndimension 2\nspacing {dp} m\nduration {} s\n\
-         domain (0, 0) (3 m, 1.2 m) walls bottom\nwater level 1.0 m\n\
+         domain (0, 0) (3 m, {} m) walls bottom\nwater level {depth} m\n\
          material water {{ newtonian density 1000 kg/m3 viscosity 2.5 Pa.s }}\n\
          material cylinder {{ rigid density 2400 kg/m3 }}\n\
          slide cylinder polygon {} {{\n    moves along (1, 0) by law a0 2 m/s2 terminal {u} m/s\n}}\n\
-         set viscosity implicit\nset max_speed 1 m/s\n",
+         set viscosity implicit\nset max_speed 1 m/s\n{extra}\n",
         window[1],
+        depth + 0.2,
         outline.join(" ")
     );
-    let mut sim = build::<f64, 2>(&towed_tank(&src, u)).expect("builds");
+    let mut sim = build::<f64, 2>(&towed_tank(&src, Some(u))).expect("builds");
     let clock = std::time::Instant::now();
     let water: f64 = sim.fluid.mass.iter().sum();
     let (mut impulse, mut dynamic) = (0.0, 0.0);
@@ -435,7 +482,7 @@ fn towed_cylinder(dp: f64, window: [f64; 2]) -> f64 {
     }
     let cd = impulse / dynamic;
     eprintln!(
-        "| cylinder, Re 20 | D / dp = {:.0} | {:.1}-{:.1} s | Cd {cd:.3} | {:.0} s |",
+        "| cylinder, Re 20 | D / dp = {:.0} | {depth} m deep, centre {centre} m | {extra} | {:.1}-{:.1} s | Cd {cd:.3} | {:.0} s |",
         d / dp,
         window[0],
         window[1],
@@ -444,22 +491,158 @@ fn towed_cylinder(dp: f64, window: [f64; 2]) -> f64 {
     cd
 }
 
-/// A reference for the drag itself, at a Reynolds number where the flow is steady and
+/// A reference for the drag itself, at a Reynolds number where the flow is viscous and
 /// resolved: the cylinder of [`towed_cylinder`] at D / dp = 10 and 20, against Cd = 2.05 for
-/// a cylinder in an unbounded stream at Re = 20 (Dennis & Chang 1970, J. Fluid Mech. 42:
-/// 471-489: 2.045; Tritton 1959 measured about 2.1). The bed and the surface 5 D from the
-/// cylinder raise its drag by an amount not computed here, which is why the bound is 25%.
-/// Measured (mean over 1.0-1.5 s, about 7.5 diameters travelled): 3.235 at D / dp = 10 and
-/// 3.065 at 20 (-5%), so the drag falls with the spacing but stays half as high again as the
-/// unbounded reference.
+/// a cylinder in an unbounded steady stream at Re = 20 (Dennis & Chang 1970, J. Fluid Mech.
+/// 42: 471-489: 2.045; Tritton 1959 measured about 2.1). The bed and the surface 5 D from the
+/// cylinder, and a flow 7.5 diameters after its start, leave room for a gap, which is why the
+/// bound is 25%. Measured (mean over 1.0-1.5 s): 3.235 at D / dp = 10 and 3.065 at 20 (-5%),
+/// so the drag falls with the spacing but stays half as high again as the reference. Part of
+/// the gap grows with the water's pressure around the cylinder
+/// ([`towed_cylinder_against_depth`]).
 #[test]
-#[ignore = "does not match yet: Cd 3.235 (D / dp 10) and 3.065 (D / dp 20) at Re 20 against 2.05 unbounded; 15 minutes on two cores"]
+#[ignore = "does not match yet: Cd 3.235 (D / dp 10) and 3.065 (D / dp 20) at Re 20 against 2.05 unbounded, and it grows with the water's pressure around the cylinder; 15 minutes on two cores"]
 fn towed_cylinder_drag_at_re_20() {
-    let coarse = towed_cylinder(0.01, [1.0, 1.5]);
-    let fine = towed_cylinder(0.005, [1.0, 1.5]);
+    let coarse = towed_cylinder(0.01, 1.0, [1.0, 1.5]);
+    let fine = towed_cylinder(0.005, 1.0, [1.0, 1.5]);
     assert!(fine < coarse, "D/dp 20: {fine:.3}, 10: {coarse:.3}");
     assert!(
         (fine - 2.05).abs() <= 0.25 * 2.05,
         "Cd {fine:.3} against 2.05"
     );
+}
+
+/// What the cylinder's drag depends on: the same cylinder at D / dp = 10 over the same
+/// window with (water depth, centre above the bed) of (1, 0.5), (2, 1), (3, 1.5) and
+/// (3, 2.5) m, the 1 m tank with the 3 m tank's sound speed, and the 3 m tank under a third
+/// of g (so the cylinder stands in the 1 m tank's pressure and sound speed, with the bed and
+/// the surface three times as far).
+///
+/// Measured (Cd over 1.0-1.5 s; the pressure at the cylinder's centre):
+///
+/// | depth, centre | pressure | Cd |
+/// |---|---|---|
+/// | 1 m, 0.5 m | 4.9 kPa | 3.235 |
+/// | 2 m, 1.0 m | 9.8 kPa | 3.519 |
+/// | 3 m, 1.5 m | 14.7 kPa | 3.821 |
+/// | 3 m, 2.5 m (0.5 m under the surface) | 4.9 kPa | 3.029 |
+/// | 1 m, 0.5 m, sound speed x 1.73 | 4.9 kPa | 3.193 |
+/// | 3 m, 1.5 m, g / 3 | 4.9 kPa | 2.969 |
+///
+/// Moving the bed and the surface away lowers the drag, as confinement should (3.235 to 2.969
+/// at the same pressure and sound speed). The sound speed does not move it. But at the same
+/// geometry, three times the pressure around the cylinder raises Cd by 0.85 (2.969 to 3.821):
+/// about 0.09 per kPa, where 0.5 rho U^2 is 0.125 kPa. So the drag at Re 20 carries an error
+/// that grows with the ambient pressure; extrapolated to none it would be about 2.5. The
+/// towed mound at Re 3e5 does not show it (54.2 and 53.7 N/m at 2.5 and 12.3 kPa).
+#[test]
+#[ignore = "for the note: what the Re 20 cylinder's drag depends on (about 45 minutes on two cores)"]
+fn towed_cylinder_against_depth() {
+    let window = [1.0, 1.5];
+    let base = towed_cylinder(0.01, 1.0, window);
+    for depth in [2.0, 3.0] {
+        towed_cylinder(0.01, depth, window);
+    }
+    towed_cylinder_at(0.01, (3.0, 2.5), "", window);
+    let deep = towed_cylinder(0.01, 3.0, window);
+    towed_cylinder(0.01, 2.0, window);
+    towed_cylinder_at(0.01, (3.0, 2.5), "", window);
+    let fast = towed_cylinder_at(0.01, (1.0, 0.5), "set sound_speed_factor 17.3205", window);
+    let light = towed_cylinder_at(0.01, (3.0, 1.5), "gravity 3.27 m/s2", window);
+    // The sound speed is not what moves it (measured: 3.193 against 3.235).
+    assert!((fast - base).abs() <= 0.05 * base, "{fast:.3} {base:.3}");
+    // The ambient pressure is (measured: 2.969 against 3.821). This bound fails once the drag
+    // stops depending on it: then the doc above is out of date.
+    assert!(light < 0.9 * deep, "{light:.3} {deep:.3}");
+}
+
+/// Where the drag acts: plates T thick, 0.4 m and 1.2 m long, towed along their length 0.16 m
+/// above the bed. Their ends are alike, so the difference of their drags is the friction of
+/// 1.6 m of face (0.8 m above and below). A smooth plate's friction at Re_L = U L / nu of
+/// about 1e6 is 0.0013 of 0.5 rho U^2 laminar (Blasius, 1.328 / sqrt(Re_L)) to 0.0045
+/// turbulent: 0.8 to 2.6 N/m over those 1.6 m. Measured: 58.2 and 59.0 N/m, so the drag is
+/// that of the ends, and the faces add no more than a turbulent wall would (the difference
+/// is within the runs' scatter).
+#[test]
+#[ignore = "for the note: the towed plates (about 1 minute on two cores)"]
+fn towed_plate_drag_is_in_its_ends() {
+    let setup = (4.0, [1.0, 1.5]);
+    let plate = |length| Towed::lattice(Outline::Plate { length }, 0.16);
+    let short = drag::<f64>(0.02, plate(0.4), true, setup, "");
+    let long = drag::<f64>(0.02, plate(1.2), true, setup, "");
+    let stress = (long.body - short.body) / 1.6;
+    eprintln!(
+        "| plates | face friction {stress:.2} Pa, Cf {:.4} |",
+        stress / (0.5 * 1000.0 * U * U)
+    );
+    assert!(
+        (long.body - short.body).abs() <= 0.1 * short.body,
+        "{long:?} {short:?}"
+    );
+}
+
+/// The mound under 0.4 m and under 1.4 m of water, 0.1 m above the bed in both (the surface
+/// 0.22 m and 1.22 m above its top; the water's pressure around it 2.5 and 12.3 kPa).
+/// Measured: 54.2 and 53.7 N/m.
+#[test]
+#[ignore = "for the note: the drag against the depth (about 3 minutes on two cores)"]
+fn towed_drag_against_depth() {
+    let setup = (4.0, [1.0, 1.5]);
+    let mound = Towed::lattice(Outline::Mound, 0.1);
+    let shallow = drag::<f64>(0.02, mound, true, setup, "");
+    let deep = drag::<f64>(
+        0.02,
+        Towed {
+            water: 1.4,
+            ..mound
+        },
+        true,
+        setup,
+        "",
+    );
+    assert!(
+        (deep.body - shallow.body).abs() <= 0.1 * shallow.body,
+        "{deep:?} {shallow:?}"
+    );
+}
+
+/// The start: the mound and the ellipse at U from t = 0 against the language's law (2 m/s2 at
+/// first, 98% of U by 1.0 s). Measured: 50.0 and 58.3 N/m with the law against 54.2 and
+/// 55.7 N/m at once (the law's speed over the window is 0.834-0.85 m/s).
+#[test]
+#[ignore = "for the note: the start (about 2 minutes on two cores)"]
+fn towed_drag_with_a_smooth_start() {
+    let setup = (4.0, [1.0, 1.5]);
+    for outline in [Outline::Mound, Outline::Ellipse] {
+        let body = Towed::lattice(outline, 0.1);
+        let sudden = drag::<f64>(0.02, body, true, setup, "");
+        let smooth = drag::<f64>(
+            0.02,
+            Towed {
+                smooth_start: true,
+                ..body
+            },
+            true,
+            setup,
+            "",
+        );
+        assert!(
+            (smooth.body - sudden.body).abs() <= 0.15 * sudden.body,
+            "{smooth:?} {sudden:?}"
+        );
+    }
+}
+
+/// The drag against the spacing down to 16 spacings across the body: the mound towed in the
+/// Galilean pair's tank (2.5 m, the window 0.6-1.0 s) at 0.02, 0.01 and 0.005 m.
+#[test]
+#[ignore = "for the note: the drag at three spacings (about 10 minutes on two cores)"]
+fn towed_drag_against_spacing() {
+    let setup = (2.5, [0.6, 1.0]);
+    let mound = Towed::lattice(Outline::Mound, 0.1);
+    let d: Vec<f64> = [0.02, 0.01, 0.005]
+        .iter()
+        .map(|&dp| drag::<f64>(dp, mound, true, setup, "").body)
+        .collect();
+    assert!(d[2] < d[1] && d[1] < d[0], "{d:?}");
 }
