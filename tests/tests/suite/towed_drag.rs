@@ -65,6 +65,14 @@
 //! ([`fit_shell`], built here, not by the builder) takes 11% (mound) and 21% (ellipse) less.
 //! The laboratory's law implies a drag coefficient of about 0.17 on the 3D slide's frontal
 //! area (13.7 N at 1.70 m/s over 0.68 m x 0.082 m).
+//!
+//! The still water's pressure, which exerts no horizontal force on a closed body in the
+//! continuum, takes a share of the SPH drag ([`ambient_drag`], sampled every 0.01 s): 10.1 of
+//! the mound's 54.2 N/m under 0.4 m of water and 25.2 of its 53.7 N/m under 1.4 m; 9.1 and
+//! 11.6 N/m of the short and the long plate's. Where that share grows with the depth the
+//! backstop's falls (27.1 to 12.4 N/m) and the total stays: the front's push is the same,
+//! carried by another term. (For the Re 20 cylinder it is 0.94 of Cd 3.235, and there the
+//! total does grow with the pressure: [`towed_cylinder_against_depth`].)
 
 use slidewave_core::physics::pair::repulsion;
 use slidewave_core::real::Vector;
@@ -258,6 +266,63 @@ fn backstop<T: Real>(sim: &Simulation<T, 2>) -> f64 {
     fx
 }
 
+/// The drag (N/m, along x against the motion) that the still water's pressure
+/// p_h = rho0 g (`level` - z), put at every fluid particle and every particle of the body,
+/// exerts on the body through the wall pressure term: sum over fluid a and body particles w
+/// of V_a V_w (p_h,a + p_h,w) F_aw (x_a - x_w)_x. In the continuum a hydrostatic field
+/// exerts no horizontal force on a closed body, so this is the part of the pressure drag that
+/// comes from the particles' arrangement around the body alone. (Periodic images are not
+/// looked for: the bodies of these tanks stay clear of the seam.)
+fn ambient_drag<T: Real>(sim: &Simulation<T, 2>, level: f64) -> f64 {
+    use slidewave_core::kernel::{Kernel, KernelKind, WendlandC2};
+    let res = &sim.params.resolution;
+    assert!(
+        matches!(res.kernel, KernelKind::WendlandC2),
+        "the towing tanks use the default kernel"
+    );
+    let h = res.dp * res.h_over_dp;
+    let kernel = WendlandC2::<f64>::new(h, 2);
+    let (rho0, g) = (sim.params.rho0[0].to_f64(), -sim.params.gravity[1].to_f64());
+    let head = |z: f64| rho0 * g * (level - z);
+    let b = &sim.bodies[0];
+    let body: Vec<_> = (b.first..b.first + b.len())
+        .map(|w| {
+            (
+                sim.walls.pos[w].map(|c| c.to_f64()),
+                sim.walls.vol[w].to_f64(),
+            )
+        })
+        .collect();
+    // Only the fluid within the support of the body's bounding box can reach it.
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for (x, _) in &body {
+        for k in 0..2 {
+            lo[k] = lo[k].min(x[k] - 2.0 * h);
+            hi[k] = hi[k].max(x[k] + 2.0 * h);
+        }
+    }
+    let near: Vec<_> = sim
+        .fluid
+        .pos
+        .iter()
+        .zip(&sim.fluid.vol)
+        .map(|(x, v)| (x.map(|c| c.to_f64()), v.to_f64()))
+        .filter(|(x, _)| (0..2).all(|k| x[k] >= lo[k] && x[k] <= hi[k]))
+        .collect();
+    let mut drag = 0.0;
+    for &(xw, vw) in &body {
+        for &(xa, va) in &near {
+            let r = xa - xw;
+            let r2 = r.norm_squared();
+            if r2 < 4.0 * h * h {
+                let f = kernel.f(r2.sqrt());
+                drag -= va * vw * (head(xa[1]) + head(xw[1])) * f * r[0];
+            }
+        }
+    }
+    drag
+}
+
 /// What a run gives over its window.
 #[derive(Debug)]
 struct Drag {
@@ -269,6 +334,8 @@ struct Drag {
     fluid: f64,
     /// The backstop's share, sampled every 0.01 s (N/m).
     backstop: f64,
+    /// The hydrostatic field's share ([`ambient_drag`]), sampled with the backstop (N/m).
+    ambient: f64,
 }
 
 /// Runs the tank with the body towed at U (`towed`) or held with the water at -U, and
@@ -312,6 +379,7 @@ fn drag<T: Real>(
     };
     let clock = std::time::Instant::now();
     let (mut impulse, mut p0, mut stop, mut samples) = (0.0, 0.0, 0.0, 0);
+    let mut ambient = 0.0;
     let mut next_sample = window[0];
     while sim.time < window[1] - 1e-12 {
         let until = if sim.time < window[0] - 1e-12 {
@@ -330,6 +398,7 @@ fn drag<T: Real>(
         }
         if sim.time + 1e-12 >= next_sample && sim.time > window[0] + 1e-12 {
             stop -= backstop(&sim);
+            ambient += ambient_drag(&sim, water);
             samples += 1;
             next_sample += 0.01;
         }
@@ -339,9 +408,10 @@ fn drag<T: Real>(
         body: impulse / span,
         fluid: (momentum(&sim) - p0) / span,
         backstop: stop / samples.max(1) as f64,
+        ambient: ambient / samples.max(1) as f64,
     };
     eprintln!(
-        "| {outline:?} {lift} m above the bed under {water} m, {}{}{} | {} | {dp} m | {extra} | {:.1} | {:.1} | {:.1} | {:.0} s |",
+        "| {outline:?} {lift} m above the bed under {water} m, {}{}{} | {} | {dp} m | {extra} | {:.1} | {:.1} | {:.1} | {:.1} | {:.0} s |",
         if towed { "towed" } else { "held, water at -U" },
         if fitted { ", fitted shell" } else { "" },
         if smooth_start { ", smooth start" } else { "" },
@@ -349,6 +419,7 @@ fn drag<T: Real>(
         d.body,
         d.fluid,
         d.backstop,
+        d.ambient,
         clock.elapsed().as_secs_f64()
     );
     d
@@ -460,6 +531,7 @@ fn towed_cylinder_at(dp: f64, (depth, centre): (f64, f64), extra: &str, window: 
     let clock = std::time::Instant::now();
     let water: f64 = sim.fluid.mass.iter().sum();
     let (mut impulse, mut dynamic) = (0.0, 0.0);
+    let (mut ambient, mut samples, mut next_sample) = (0.0, 0usize, window[0]);
     while sim.time < window[1] - 1e-12 {
         let until = if sim.time < window[0] - 1e-12 {
             window[0]
@@ -478,11 +550,17 @@ fn towed_cylinder_at(dp: f64, (depth, centre): (f64, f64), extra: &str, window: 
                 / water;
             impulse -= sim.bodies[0].force[0] * dt;
             dynamic += 0.5 * rho * (u - drift).powi(2) * d * dt;
+            if sim.time + 1e-12 >= next_sample {
+                ambient += ambient_drag(&sim, depth);
+                samples += 1;
+                next_sample += 0.01;
+            }
         }
     }
     let cd = impulse / dynamic;
+    let ambient_cd = ambient / samples.max(1) as f64 / (0.5 * rho * u * u * d);
     eprintln!(
-        "| cylinder, Re 20 | D / dp = {:.0} | {depth} m deep, centre {centre} m | {extra} | {:.1}-{:.1} s | Cd {cd:.3} | {:.0} s |",
+        "| cylinder, Re 20 | D / dp = {:.0} | {depth} m deep, centre {centre} m | {extra} | {:.1}-{:.1} s | Cd {cd:.3}, of it the hydrostatic field's {ambient_cd:.3} | {:.0} s |",
         d / dp,
         window[0],
         window[1],
