@@ -119,6 +119,27 @@ impl Towed {
             smooth_start: false,
         }
     }
+
+    /// The same body under `water` m of water.
+    fn under(self, water: f64) -> Self {
+        Towed { water, ..self }
+    }
+
+    /// The same body started by the language's law.
+    fn started_by_law(self) -> Self {
+        Towed {
+            smooth_start: true,
+            ..self
+        }
+    }
+}
+
+/// Asserts that `d`'s drag on the body is within `fraction` of `of`'s.
+fn assert_within(d: &Drag, of: &Drag, fraction: f64) {
+    assert!(
+        (d.body - of.body).abs() <= fraction * of.body,
+        "{d:?} against {of:?}"
+    );
 }
 
 /// The outline's vertices with its lowest point `lift` above the bed and its middle at
@@ -479,10 +500,7 @@ fn towed_slide_drag_table() {
     drag::<f64>(0.02, fitted(mound), true, setup, "");
     let ellipse_fitted = drag::<f64>(0.02, fitted(ellipse), true, setup, "");
     // An eight times weaker backstop leaves the drag within 10%: it is not the cause.
-    assert!(
-        (soft.body - base.body).abs() <= 0.1 * base.body,
-        "{soft:?} {base:?}"
-    );
+    assert_within(&soft, &base, 0.1);
     // Refining lowers it.
     assert!(fine.body < base.body, "{fine:?} {base:?}");
     // A shell that follows the outline lowers it, but by a fifth, not to the laboratory's.
@@ -653,10 +671,7 @@ fn towed_plate_drag_is_in_its_ends() {
         "| plates | face friction {stress:.2} Pa, Cf {:.4} |",
         stress / (0.5 * 1000.0 * U * U)
     );
-    assert!(
-        (long.body - short.body).abs() <= 0.1 * short.body,
-        "{long:?} {short:?}"
-    );
+    assert_within(&long, &short, 0.1);
 }
 
 /// The mound under 0.4 m and under 1.4 m of water, 0.1 m above the bed in both (the surface
@@ -668,20 +683,8 @@ fn towed_drag_against_depth() {
     let setup = (4.0, [1.0, 1.5]);
     let mound = Towed::lattice(Outline::Mound, 0.1);
     let shallow = drag::<f64>(0.02, mound, true, setup, "");
-    let deep = drag::<f64>(
-        0.02,
-        Towed {
-            water: 1.4,
-            ..mound
-        },
-        true,
-        setup,
-        "",
-    );
-    assert!(
-        (deep.body - shallow.body).abs() <= 0.1 * shallow.body,
-        "{deep:?} {shallow:?}"
-    );
+    let deep = drag::<f64>(0.02, mound.under(1.4), true, setup, "");
+    assert_within(&deep, &shallow, 0.1);
 }
 
 /// The start: the mound and the ellipse at U from t = 0 against the language's law (2 m/s2 at
@@ -694,20 +697,8 @@ fn towed_drag_with_a_smooth_start() {
     for outline in [Outline::Mound, Outline::Ellipse] {
         let body = Towed::lattice(outline, 0.1);
         let sudden = drag::<f64>(0.02, body, true, setup, "");
-        let smooth = drag::<f64>(
-            0.02,
-            Towed {
-                smooth_start: true,
-                ..body
-            },
-            true,
-            setup,
-            "",
-        );
-        assert!(
-            (smooth.body - sudden.body).abs() <= 0.15 * sudden.body,
-            "{smooth:?} {sudden:?}"
-        );
+        let smooth = drag::<f64>(0.02, body.started_by_law(), true, setup, "");
+        assert_within(&smooth, &sudden, 0.15);
     }
 }
 
