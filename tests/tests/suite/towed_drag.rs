@@ -227,7 +227,8 @@ fn fit_shell<T: Real>(sim: &mut Simulation<T, 2>, pts: &[(f64, f64)], dp: f64) {
 }
 
 /// The tank (`length` m long, periodic along x, `water` m of water) with the body at x = 1 m,
-/// moving at a constant `speed` from t = 0; `extra` lines go at the end of the scenario.
+/// moving at a constant `speed` from t = 0 (`None`: by the language's law); `extra` lines go
+/// at the end of the scenario.
 fn scene(
     dp: f64,
     (outline, lift, water): (Outline, f64, f64),
@@ -249,7 +250,8 @@ fn scene(
 
 /// Compiles a towing tank's scenario `src` (one body, moved by a law) and makes it periodic
 /// along x, with the body at a constant `speed` from t = 0: a two-point series, as the held
-/// frame's water has (the language's law starts smoothly and is replaced).
+/// frame's water has (the language's law starts smoothly and is replaced). With `None` the
+/// law stays.
 fn towed_tank(src: &str, speed: Option<f64>) -> slidewave_core::Scene {
     let mut scene = match slidewave_dsl::compile(src, &slidewave_dsl::CompileOptions::default()) {
         Ok(s) => s.scene,
@@ -636,12 +638,8 @@ fn towed_cylinder_drag_at_re_20() {
 fn towed_cylinder_against_depth() {
     let window = [1.0, 1.5];
     let base = towed_cylinder(0.01, 1.0, window);
-    for depth in [2.0, 3.0] {
-        towed_cylinder(0.01, depth, window);
-    }
-    towed_cylinder_at(0.01, (3.0, 2.5), "", window);
-    let deep = towed_cylinder(0.01, 3.0, window);
     towed_cylinder(0.01, 2.0, window);
+    let deep = towed_cylinder(0.01, 3.0, window);
     towed_cylinder_at(0.01, (3.0, 2.5), "", window);
     let fast = towed_cylinder_at(0.01, (1.0, 0.5), "set sound_speed_factor 17.3205", window);
     let light = towed_cylinder_at(0.01, (3.0, 1.5), "gravity 3.27 m/s2", window);
@@ -703,7 +701,8 @@ fn towed_drag_with_a_smooth_start() {
 }
 
 /// The drag against the spacing down to 16 spacings across the body: the mound towed in the
-/// Galilean pair's tank (2.5 m, the window 0.6-1.0 s) at 0.02, 0.01 and 0.005 m.
+/// Galilean pair's tank (2.5 m, the window 0.6-1.0 s) at 0.02, 0.01 and 0.005 m. Measured:
+/// 53.4, 41.8 and 37.0 N/m.
 #[test]
 #[ignore = "for the note: the drag at three spacings (about 10 minutes on two cores)"]
 fn towed_drag_against_spacing() {
