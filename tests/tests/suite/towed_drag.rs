@@ -46,6 +46,8 @@
 //! | ellipse, started by the law | 0.02 m | 58.3 | 56.9 | 16.6 |
 //! | plate 0.4 m long, T thick, 0.16 m above the bed | 0.02 m | 58.2 | 58.5 | 19.7 |
 //! | plate 1.2 m long | 0.02 m | 59.0 | 58.5 | 10.4 |
+//! | towed, Riemann scheme (Zhang, Hu & Adams 2017) | 0.02 m | 61.3 | 60.6 | 23.9 |
+//! | ellipse, towed, Riemann scheme | 0.02 m | 65.2 | 65.4 | 19.3 |
 //!
 //! And against the spacing (the Galilean pair's 2.5 m tank, 0.6-1.0 s): 53.4, 41.8 and
 //! 37.0 N/m at 0.02, 0.01 and 0.005 m (4, 8 and 16 spacings across the body).
@@ -54,14 +56,19 @@
 //! 2%, and neither a weaker backstop (more particles come within its range and it carries
 //! the same push: it transmits the front's pressure, it does not add to it), the artificial
 //! viscosity, shifting, the density diffusion, the sound speed, the depth nor a smooth start
-//! changes it by more than 8% (a longer kernel raises it by 16%). The drag is that of the SPH
+//! changes it by more than 8% (a longer kernel raises it by 16%, and the Riemann scheme's
+//! dissipation under compression by 13% on the mound and 17% on the ellipse). The drag is that of the SPH
 //! flow past the body, and it does not depend on the body's shape: a smooth ellipse, the
 //! mound with its thin rims and a blunt plate take within 10% of one another. It is in the
 //! ends, not the faces: three times the plate's length adds 0.8 N/m, within the runs' scatter
 //! (a smooth plate's friction would be 0.8 to 2.6 N/m there). It falls with the spacing by 22%
 //! and then 11% per halving; extrapolated (Richardson, from the three spacings) it tends to
 //! about 34 N/m, 1.1 times 0.5 rho U^2 T, which is a bluff body's drag, not a streamlined
-//! one's. The lattice's staircase is a part of it: a shell whose layers follow the outline
+//! one's. Every lattice row of the table fits one law within its scatter: the drag is
+//! 0.5 rho U^2 (T + k h) with k = 2.2 to 2.7 for all three shapes, for h = 1.5 dp and 2 dp and
+//! for dp from 0.02 to 0.005 m (k rises to 2.7 at the finest spacings). The body drags as a
+//! bluff one (drag coefficient 1) whose thickness is its own plus about a kernel support.
+//! The lattice's staircase is a part of it: a shell whose layers follow the outline
 //! ([`fit_shell`], built here, not by the builder) takes 11% (mound) and 21% (ellipse) less.
 //! The laboratory's law implies a drag coefficient of about 0.17 on the 3D slide's frontal
 //! area (13.7 N at 1.70 m/s over 0.68 m x 0.082 m).
@@ -482,7 +489,7 @@ fn a_towed_and_a_held_slide_take_the_same_drag_f32() {
 /// The doc's table: every candidate that was named for the free slide's slowness, towed over
 /// 1.0-1.5 s in a 4 m tank.
 #[test]
-#[ignore = "for the note: the drag table (4 to 9 minutes on two cores)"]
+#[ignore = "for the note: the drag table (5 to 10 minutes on two cores)"]
 fn towed_slide_drag_table() {
     let setup = (4.0, [1.0, 1.5]);
     let mound = Towed::lattice(Outline::Mound, 0.1);
@@ -501,10 +508,14 @@ fn towed_slide_drag_table() {
     let fitted = |t: Towed| Towed { fitted: true, ..t };
     drag::<f64>(0.02, fitted(mound), true, setup, "");
     let ellipse_fitted = drag::<f64>(0.02, fitted(ellipse), true, setup, "");
+    let riemann = drag::<f64>(0.02, mound, true, setup, "set scheme riemann");
+    drag::<f64>(0.02, ellipse, true, setup, "set scheme riemann");
     // An eight times weaker backstop leaves the drag within 10%: it is not the cause.
     assert_within(&soft, &base, 0.1);
     // Refining lowers it.
     assert!(fine.body < base.body, "{fine:?} {base:?}");
+    // The Riemann scheme's dissipation between approaching particles raises it.
+    assert!(riemann.body > base.body, "{riemann:?} {base:?}");
     // A shell that follows the outline lowers it, but by a fifth, not to the laboratory's.
     assert!(
         ellipse_fitted.body < ellipse_drag.body && ellipse_fitted.body > 0.5 * ellipse_drag.body,
