@@ -248,6 +248,7 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
         resolution.support(),
     );
     let mut wall_grid = fluid_grid.clone();
+    wall_grid.track_reach();
     wall_grid.rebuild(&walls.pos);
 
     let nu_max = scene

@@ -30,6 +30,8 @@ pub struct CellGrid<T: Real, const D: usize> {
     /// Particle indices ordered by cell (stable within a cell).
     sorted: Vec<u32>,
     cell_of: Vec<u32>,
+    /// With [`CellGrid::track_reach`]: per cell, whether a walk from it has a candidate.
+    reached: Option<Vec<bool>>,
 }
 
 impl<T: Real, const D: usize> CellGrid<T, D> {
@@ -76,7 +78,61 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
             cell_start: vec![0; ncells + 1],
             sorted: Vec::new(),
             cell_of: Vec::new(),
+            reached: None,
         }
+    }
+
+    /// From the next [`CellGrid::rebuild`] on, keeps for every cell whether a walk from it
+    /// meets any particle ([`CellGrid::reaches_any`]). For the wall grid, where most fluid
+    /// particles have no wall within reach: their walk over 5^D empty cells is skipped. It
+    /// costs one pass over the 5^D cells around each occupied cell per rebuild.
+    pub fn track_reach(&mut self) {
+        self.reached.get_or_insert_with(Vec::new);
+    }
+
+    /// False only when the grid tracks its reach and a walk from `x` would meet no particle
+    /// (so [`CellGrid::for_each_run`] would give only empty runs).
+    #[inline(always)]
+    pub fn reaches_any(&self, x: &Vector<T, D>) -> bool {
+        self.reached
+            .as_ref()
+            .is_none_or(|reached| reached[self.cell_index(x)])
+    }
+
+    /// Marks every cell within the walk's reach of an occupied cell: along each axis at most
+    /// [`REACH`] cells away, across the seam of a periodic axis, as the walk goes.
+    fn mark_reach(&mut self) {
+        let Some(mut reached) = self.reached.take() else {
+            return;
+        };
+        reached.clear();
+        reached.resize(self.cells(), false);
+        let side = 2 * REACH + 1;
+        let block = side.pow(D as u32);
+        for c in 0..self.cells() {
+            if self.cell_start[c] == self.cell_start[c + 1] {
+                continue;
+            }
+            let coord: [usize; D] = std::array::from_fn(|d| (c / self.strides[d]) % self.dims[d]);
+            'block: for k in 0..block {
+                let mut index = 0;
+                let mut rest = k;
+                for (d, &at) in coord.iter().enumerate() {
+                    let n = self.dims[d] as isize;
+                    let mut q = at as isize + (rest % side) as isize - REACH as isize;
+                    rest /= side;
+                    if q < 0 || q >= n {
+                        if !self.periodic[d] {
+                            continue 'block;
+                        }
+                        q = q.rem_euclid(n);
+                    }
+                    index += q as usize * self.strides[d];
+                }
+                reached[index] = true;
+            }
+        }
+        self.reached = Some(reached);
     }
 
     /// Number of cells.
@@ -177,6 +233,7 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
             });
         end[0] = n as u32;
         self.cell_of = cell_of;
+        self.mark_reach();
     }
 
     /// Particle indices in cell order (a permutation for reordering the particle store).
@@ -440,6 +497,56 @@ mod tests {
 
     /// The sort in one range per thread gives the unique (cell, index) order, the same for
     /// any thread count, and the cell starts that go with it.
+    /// `reaches_any` is false exactly where the walk meets no candidate: a few clusters of
+    /// particles (one across a periodic seam), probed on a fine lattice of points, some
+    /// outside the box.
+    fn reach_is_the_walk<const D: usize>(periodic: bool) {
+        let mut rng = Rng(11);
+        let per: Vec<bool> = (0..D).map(|d| periodic && d == 0).collect();
+        let mut grid = CellGrid::<f64, D>::new(&[0.0; D], &[1.0; D], &per, 0.13);
+        grid.track_reach();
+        let centres = [[0.02; 3], [0.5, 0.9, 0.3], [0.97, 0.1, 0.8]];
+        let pos: Vec<Vector<f64, D>> = (0..60)
+            .map(|i| {
+                let c = centres[i % 3];
+                Vector::<f64, D>::from_fn(|d, _| c[d] + 0.03 * (rng.next() - 0.5))
+            })
+            .collect();
+        grid.rebuild(&pos);
+        let steps: usize = if D == 2 { 60 } else { 24 };
+        let total = steps.pow(D as u32);
+        let (mut with, mut without) = (0, 0);
+        for k in 0..total {
+            let mut rest = k;
+            let x = Vector::<f64, D>::from_fn(|_, _| {
+                let i = rest % steps;
+                rest /= steps;
+                -0.1 + 1.2 * i as f64 / (steps - 1) as f64
+            });
+            let mut candidates = 0;
+            grid.for_each_run(&x, |run, _| candidates += run.len());
+            assert_eq!(grid.reaches_any(&x), candidates > 0, "at {x:?}");
+            if candidates > 0 {
+                with += 1;
+            } else {
+                without += 1;
+            }
+        }
+        assert!(with > 0 && without > 0, "{with} {without}");
+        // A grid that does not track its reach walks everywhere.
+        let mut plain = CellGrid::<f64, D>::new(&[0.0; D], &[1.0; D], &per, 0.13);
+        plain.rebuild(&pos);
+        assert!(plain.reaches_any(&Vector::<f64, D>::from_element(0.5)));
+    }
+
+    #[test]
+    fn the_reach_is_where_the_walk_meets_particles() {
+        reach_is_the_walk::<2>(false);
+        reach_is_the_walk::<2>(true);
+        reach_is_the_walk::<3>(false);
+        reach_is_the_walk::<3>(true);
+    }
+
     #[test]
     fn the_sort_is_by_cell_then_index_for_any_thread_count() {
         let mut rng = Rng(7);

@@ -100,6 +100,11 @@ impl<T: Real, const D: usize> Chunk<T, D> {
             .take((first + CHUNK).min(n))
             .skip(first)
         {
+            // No candidate at all (most fluid particles in the wall grid): no walk.
+            if !grid.reaches_any(x) {
+                chunk.start.push(chunk.pairs.len() as u32);
+                continue;
+            }
             // Every candidate is written to the next free slot of `scratch`, and the
             // slot is kept only when the candidate is inside the support: a compaction
             // with no branch on the cut-off test, which about half the candidates fail
@@ -316,6 +321,30 @@ mod tests {
             .map(|x| x.map(|c| c * T::of(0.9)))
             .collect();
         let mut wall_grid = CellGrid::<T, D>::new(&[0.0; D], &[0.3; D], &[true; D], support);
+        wall_grid.rebuild(&walls);
+        // A slab of walls in a grid that skips the particles with none in reach gives what
+        // the full walk gives.
+        let slab: Vec<Vector<T, D>> = walls
+            .iter()
+            .filter(|x| x[0] < T::of(0.05))
+            .copied()
+            .collect();
+        let mut reach_grid = wall_grid.clone();
+        reach_grid.track_reach();
+        reach_grid.rebuild(&slab);
+        wall_grid.rebuild(&slab);
+        let (mut skipping, mut walking) = (PairList::default(), PairList::default());
+        skipping.build(&kernel, &xs, &reach_grid, &slab, false);
+        walking.build(&kernel, &xs, &wall_grid, &slab, false);
+        let near = (0..xs.len()).filter(|&a| !walking.of(a).is_empty()).count();
+        assert!(near > 0 && near < xs.len(), "{near} of {}", xs.len());
+        for a in 0..xs.len() {
+            let (p, q) = (skipping.of(a), walking.of(a));
+            assert_eq!(p.len(), q.len());
+            for (p, q) in p.iter().zip(q) {
+                assert_eq!((p.b(), p.r, p.dist, p.f), (q.b(), q.r, q.dist, q.f));
+            }
+        }
         wall_grid.rebuild(&walls);
         let (mut inner, mut contact) = (PairList::default(), PairList::default());
         inner.build_two(&mut contact, &kernel, &xs, &grid, &wall_grid, &walls);
