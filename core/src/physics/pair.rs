@@ -67,10 +67,9 @@ pub fn artificial<T: Real, const D: usize>(
     v_ab: &Vector<T, D>,
 ) -> Vector<T, D> {
     let (r, f) = (&pair.r, pair.f);
-    let vr = v_ab.dot(r);
-    if vr >= T::zero() {
-        return Vector::zeros();
-    }
+    // min(v_ab . x_ab, 0) in place of a branch: about half the pairs approach, in no order a
+    // branch predictor could learn, and a separating pair adds a zero.
+    let vr = v_ab.dot(r).min(T::zero());
     let pi = -alpha_c0_h * vr * inv_r2e * T::of(2.0) / (rho_a + rho_b);
     r * (-m_b * pi * f)
 }
@@ -104,12 +103,8 @@ pub fn repulsion<T: Real, const D: usize>(
 /// `approach` is U_L - U_R.
 #[inline(always)]
 pub fn riemann_pressure<T: Real>(p_a: T, p_b: T, rho_a: T, rho_b: T, c0: T, approach: T) -> T {
-    let beta = if approach > T::zero() {
-        let b = T::of(3.0) * approach / c0;
-        if b < T::one() { b } else { T::one() }
-    } else {
-        T::zero()
-    };
+    // Selects in place of branches (beta is 0 for a separating pair), as in `artificial`.
+    let beta = (T::of(3.0) * approach.max(T::zero()) / c0).min(T::one());
     (rho_a * p_b + rho_b * p_a + rho_a * rho_b * c0 * beta * approach) / (rho_a + rho_b)
 }
 
