@@ -495,8 +495,6 @@ mod tests {
         }
     }
 
-    /// The sort in one range per thread gives the unique (cell, index) order, the same for
-    /// any thread count, and the cell starts that go with it.
     /// `reaches_any` is false exactly where the walk meets no candidate: a few clusters of
     /// particles (one across a periodic seam), probed on a fine lattice of points, some
     /// outside the box.
@@ -547,6 +545,8 @@ mod tests {
         reach_is_the_walk::<3>(true);
     }
 
+    /// The sort in one range per thread gives the unique (cell, index) order, the same for
+    /// any thread count, and the cell starts that go with it.
     #[test]
     fn the_sort_is_by_cell_then_index_for_any_thread_count() {
         let mut rng = Rng(7);
