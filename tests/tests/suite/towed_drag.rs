@@ -55,23 +55,23 @@
 //! So the moving body's coupling is not where the drag comes from: towed and held agree to
 //! 2%, and neither a weaker backstop (more particles come within its range and it carries
 //! the same push: it transmits the front's pressure, it does not add to it), the artificial
-//! viscosity, shifting, the density diffusion, the sound speed, the depth nor a smooth start
-//! changes it by more than 8% (a longer kernel raises it by 16%, and the Riemann scheme's
-//! dissipation under compression by 13% on the mound and 17% on the ellipse). The drag is that of the SPH
-//! flow past the body, and it does not depend on the body's shape: a smooth ellipse, the
-//! mound with its thin rims and a blunt plate take within 10% of one another. It is in the
-//! ends, not the faces: three times the plate's length adds 0.8 N/m, within the runs' scatter
-//! (a smooth plate's friction would be 0.8 to 2.6 N/m there). It falls with the spacing by 22%
-//! and then 11% per halving; extrapolated (Richardson, from the three spacings) it tends to
-//! about 34 N/m, 1.1 times 0.5 rho U^2 T, which is a bluff body's drag, not a streamlined
-//! one's. Every lattice row of the table fits one law within its scatter: the drag is
-//! 0.5 rho U^2 (T + k h) with k = 2.2 to 2.7 for all three shapes, for h = 1.5 dp and 2 dp and
-//! for dp from 0.02 to 0.005 m (k rises to 2.7 at the finest spacings). The body drags as a
-//! bluff one (drag coefficient 1) whose thickness is its own plus about a kernel support.
-//! The lattice's staircase is a part of it: a shell whose layers follow the outline
-//! ([`fit_shell`], built here, not by the builder) takes 11% (mound) and 21% (ellipse) less.
-//! The laboratory's law implies a drag coefficient of about 0.17 on the 3D slide's frontal
-//! area (13.7 N at 1.70 m/s over 0.68 m x 0.082 m).
+//! viscosity, shifting, the density diffusion, the sound speed, the depth nor a smooth
+//! start changes it by more than 8% (a longer kernel raises it by 16%, and the Riemann
+//! scheme's dissipation under compression by 13% on the mound and 17% on the ellipse). The
+//! drag is that of the SPH flow past the body, and it does not depend on the body's shape:
+//! a smooth ellipse, the mound with its thin rims and a blunt plate take within 10% of one
+//! another. It is in the ends, not the faces: three times the plate's length adds 0.8 N/m,
+//! within the runs' scatter (a smooth plate's friction would be 0.8 to 2.6 N/m there). It
+//! falls with the spacing by 22% and then 11% per halving; extrapolated (Richardson, from
+//! the three spacings) it tends to about 34 N/m, 1.1 times 0.5 rho U^2 T, which is a bluff
+//! body's drag, not a streamlined one's. Every lattice row of the table fits one law within
+//! its scatter: the drag is 0.5 rho U^2 (T + k h) with k = 2.2 to 2.7 for all three shapes,
+//! for h = 1.5 dp and 2 dp and for dp from 0.02 to 0.005 m (k rises to 2.7 at the finest
+//! spacings). The body drags as a bluff one (drag coefficient 1) whose thickness is its own
+//! plus about a kernel support. The lattice's staircase is a part of it: a shell whose
+//! layers follow the outline ([`fit_shell`], built here, not by the builder) takes 11%
+//! (mound) and 21% (ellipse) less. The laboratory's law implies a drag coefficient of about
+//! 0.17 on the 3D slide's frontal area (13.7 N at 1.70 m/s over 0.68 m x 0.082 m).
 //!
 //! The still water's pressure, which exerts no horizontal force on a closed body in the
 //! continuum, takes a share of the SPH drag ([`ambient_drag`], sampled every 0.01 s): 10.1 of
