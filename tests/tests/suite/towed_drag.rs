@@ -278,21 +278,46 @@ fn towed_tank(src: &str, speed: Option<f64>) -> slidewave_core::Scene {
     scene
 }
 
-/// The backstop's force on the body along x (N/m): the reaction of the repulsion of every
-/// fluid particle within its range of a body particle.
-fn backstop<T: Real>(sim: &Simulation<T, 2>) -> f64 {
+/// Calls `f(a, w, x_a - x_w, |x_a - x_w|^2)` for every fluid particle a strictly within
+/// `reach` of a particle w of the (first) body, by brute force: the fluid outside the body's
+/// bounding box widened by `reach` is left out first. Periodic images are not looked for:
+/// the bodies of these tanks stay clear of the seam.
+fn for_each_body_pair<T: Real>(
+    sim: &Simulation<T, 2>,
+    reach: T,
+    mut f: impl FnMut(usize, usize, &Vector<T, 2>, T),
+) {
     let b = &sim.bodies[0];
-    let (d, r0) = (sim.params.repulsion, sim.params.repulsion_range);
-    let mut fx = 0.0;
-    for w in b.first..b.first + b.len() {
-        for (a, xa) in sim.fluid.pos.iter().enumerate() {
-            let r: Vector<T, 2> = xa - sim.walls.pos[w];
+    let body = b.first..b.first + b.len();
+    let (mut lo, mut hi) = ([T::of(f64::INFINITY); 2], [T::of(f64::NEG_INFINITY); 2]);
+    for x in &sim.walls.pos[body.clone()] {
+        for k in 0..2 {
+            lo[k] = lo[k].min(x[k] - reach);
+            hi[k] = hi[k].max(x[k] + reach);
+        }
+    }
+    let near: Vec<usize> = (0..sim.fluid.len())
+        .filter(|&a| (0..2).all(|k| sim.fluid.pos[a][k] >= lo[k] && sim.fluid.pos[a][k] <= hi[k]))
+        .collect();
+    for w in body {
+        for &a in &near {
+            let r = sim.fluid.pos[a] - sim.walls.pos[w];
             let r2 = r.norm_squared();
-            if r2 < r0 * r0 {
-                fx -= sim.fluid.mass[a].to_f64() * repulsion(d, r0, &r, r2)[0].to_f64();
+            if r2 < reach * reach {
+                f(a, w, &r, r2);
             }
         }
     }
+}
+
+/// The backstop's force on the body along x (N/m): the reaction of the repulsion of every
+/// fluid particle within its range of a body particle.
+fn backstop<T: Real>(sim: &Simulation<T, 2>) -> f64 {
+    let (d, r0) = (sim.params.repulsion, sim.params.repulsion_range);
+    let mut fx = 0.0;
+    for_each_body_pair(sim, r0, |a, _, r, r2| {
+        fx -= sim.fluid.mass[a].to_f64() * repulsion(d, r0, r, r2)[0].to_f64();
+    });
     fx
 }
 
@@ -301,8 +326,7 @@ fn backstop<T: Real>(sim: &Simulation<T, 2>) -> f64 {
 /// exerts on the body through the wall pressure term: sum over fluid a and body particles w
 /// of V_a V_w (p_h,a + p_h,w) F_aw (x_a - x_w)_x. In the continuum a hydrostatic field
 /// exerts no horizontal force on a closed body, so this is the part of the pressure drag that
-/// comes from the particles' arrangement around the body alone. (Periodic images are not
-/// looked for: the bodies of these tanks stay clear of the seam.)
+/// comes from the particles' arrangement around the body alone.
 fn ambient_drag<T: Real>(sim: &Simulation<T, 2>, level: f64) -> f64 {
     use slidewave_core::kernel::{Kernel, KernelKind, WendlandC2};
     let res = &sim.params.resolution;
@@ -314,42 +338,13 @@ fn ambient_drag<T: Real>(sim: &Simulation<T, 2>, level: f64) -> f64 {
     let kernel = WendlandC2::<f64>::new(h, 2);
     let (rho0, g) = (sim.params.rho0[0].to_f64(), -sim.params.gravity[1].to_f64());
     let head = |z: f64| rho0 * g * (level - z);
-    let b = &sim.bodies[0];
-    let body: Vec<_> = (b.first..b.first + b.len())
-        .map(|w| {
-            (
-                sim.walls.pos[w].map(|c| c.to_f64()),
-                sim.walls.vol[w].to_f64(),
-            )
-        })
-        .collect();
-    // Only the fluid within the support of the body's bounding box can reach it.
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for (x, _) in &body {
-        for k in 0..2 {
-            lo[k] = lo[k].min(x[k] - 2.0 * h);
-            hi[k] = hi[k].max(x[k] + 2.0 * h);
-        }
-    }
-    let near: Vec<_> = sim
-        .fluid
-        .pos
-        .iter()
-        .zip(&sim.fluid.vol)
-        .map(|(x, v)| (x.map(|c| c.to_f64()), v.to_f64()))
-        .filter(|(x, _)| (0..2).all(|k| x[k] >= lo[k] && x[k] <= hi[k]))
-        .collect();
     let mut drag = 0.0;
-    for &(xw, vw) in &body {
-        for &(xa, va) in &near {
-            let r = xa - xw;
-            let r2 = r.norm_squared();
-            if r2 < 4.0 * h * h {
-                let f = kernel.f(r2.sqrt());
-                drag -= va * vw * (head(xa[1]) + head(xw[1])) * f * r[0];
-            }
-        }
-    }
+    for_each_body_pair(sim, T::of(2.0 * h), |a, w, r, r2| {
+        let (za, zw) = (sim.fluid.pos[a][1].to_f64(), sim.walls.pos[w][1].to_f64());
+        let f = kernel.f(r2.to_f64().sqrt());
+        let (va, vw) = (sim.fluid.vol[a].to_f64(), sim.walls.vol[w].to_f64());
+        drag -= va * vw * (head(za) + head(zw)) * f * r[0].to_f64();
+    });
     drag
 }
 
