@@ -47,6 +47,15 @@
 //! the run-up arrives on time (0.16 at T* = 5.0, record 0.13) but stays 20% high, and in f32
 //! at 0.01 m with the earlier shifting the overturning wave's return hit the gauge at
 //! T* = 6.2 with a spike of 1.86.
+//!
+//! The third missing at 0.16 m is not the gauge: the wall force that the gauges read
+//! balances the fluid's momentum (`buchner_gauges_balance_the_fluid_momentum_*`), and at
+//! 0.02 m the mean there stays at 0.33-0.35 with shifting off (0.327), a sound speed twice
+//! as high (0.351), or the water's viscosity raised 30-fold (0.341) or 300-fold (0.345).
+//! The WCSPH runs that TrixiParticles' validation folder keeps beside its P1 record
+//! (`sim_pressure_sensor_P1.csv`, three spacings, sensor top at 0.16 m in its set-up) read
+//! 0.50-0.62 over the same window, so the surge here turns up the wall differently from
+//! theirs; where, is not found yet.
 
 use slidewave_core::runner::{RunOptions, run};
 use slidewave_core::{Real, build};
@@ -306,4 +315,75 @@ fn buchner_p1_at_0_2_h_meets_the_targets_f32() {
 #[ignore = "does not match yet (0.01 m, f64): P1 at 0.16 m first peak 0.33x, mean after impact -34%; P2 first peak 1.58x, mean +20% (see the module doc)"]
 fn buchner_p1_at_0_16_m_and_p2_match_the_records_f64() {
     targets::<f64>(&[1, 2]);
+}
+
+/// The wall force that the pressure gauges read balances the fluid's momentum. Between two
+/// times the change of the fluid's x-momentum, P_x = sum m v_x, is the impulse of the left
+/// wall's pressure less the right wall's, each the gauge pressure integrated up the wall.
+/// The floor's no-slip shear on water of 1 mPa s is negligible. What the gauges cannot see
+/// is the part of the wall force that is not pressure: the Riemann wall term's dissipation
+/// (its P* above the mean of p_a and p_w for fluid moving into the wall) and the repulsive
+/// backstop.
+///
+/// Measured over 0.75-1.3 s (T* 3.0-5.3, from the impact to the plateau's end) at 0.02 m:
+/// P_x falls by 272.4 N s/m (f64; f32 271.1). The gauges give 229.8 (left 268.5, right
+/// 498.3; f32 229.7), and the wall particles' extrapolated pressures, summed over each
+/// wall's first layer, 234.2. So the gauges miss 8.6% of the right wall's impulse (f32
+/// 8.3%). With `set scheme classic` (plain wall pressure) they miss 1.0%: the missing share
+/// is the Riemann wall term's dissipation, a push that no pressure reading shows. The bound
+/// is 12% of the right wall's impulse. It would catch a gauge that misread the wall force
+/// by a third, which is how far P1 at 0.16 m is below its record (see the module doc).
+fn wall_force_balance<T: Real>() -> f64 {
+    let scene = load_scenario("buchner-2002-dam-break.sw", None);
+    let (tank, dp) = (scene.domain.max[0], scene.spacing);
+    let mut sim = build::<T, 2>(&scene).expect("builds");
+    // The gauge pressure integrated up the wall at x, dry points (NaN) and suction as 0.
+    let force = |sim: &slidewave_core::Simulation<T, 2>, x: f64| {
+        let dy = 0.5 * dp;
+        (0..(1.6 / dy) as usize)
+            .map(|k| {
+                let p = slidewave_core::gauges::pressure_at(sim, &[x, (k as f64 + 0.5) * dy]);
+                if p.is_finite() { p.max(0.0) * dy } else { 0.0 }
+            })
+            .sum::<f64>()
+    };
+    let momentum = |sim: &slidewave_core::Simulation<T, 2>| {
+        let f = &sim.fluid;
+        (0..f.len())
+            .map(|i| f.mass[i].to_f64() * f.vel[i][0].to_f64())
+            .sum::<f64>()
+    };
+    let (t0, t1, dt) = (0.75, 1.3, 0.005);
+    slidewave_tests::advance(&mut sim, t0, 2);
+    let start = momentum(&sim);
+    let (mut left, mut right) = (0.0, 0.0);
+    let mut last = (force(&sim, 0.0), force(&sim, tank));
+    for k in 1..=((t1 - t0) / dt).round() as usize {
+        slidewave_tests::advance(&mut sim, t0 + k as f64 * dt, 2);
+        let now = (force(&sim, 0.0), force(&sim, tank));
+        left += 0.5 * (last.0 + now.0) * dt;
+        right += 0.5 * (last.1 + now.1) * dt;
+        last = now;
+    }
+    let change = momentum(&sim) - start;
+    let miss = (change - (left - right)).abs() / right;
+    eprintln!(
+        "buchner {}: P_x change {change:.1} N s/m, gauge impulse left - right {:.1} (left {left:.1}, right {right:.1}): {:.1}% of the right wall's impulse unaccounted",
+        T::NAME,
+        left - right,
+        100.0 * miss
+    );
+    miss
+}
+
+#[test]
+fn buchner_gauges_balance_the_fluid_momentum_f64() {
+    let miss = wall_force_balance::<f64>();
+    assert!(miss <= 0.12, "{:.1}% of the wall impulse", 100.0 * miss);
+}
+
+#[test]
+fn buchner_gauges_balance_the_fluid_momentum_f32() {
+    let miss = wall_force_balance::<f32>();
+    assert!(miss <= 0.12, "{:.1}% of the wall impulse", 100.0 * miss);
 }
