@@ -54,8 +54,8 @@
 //! as high (0.351), or the water's viscosity raised 30-fold (0.341) or 300-fold (0.345).
 //! The WCSPH runs that TrixiParticles' validation folder keeps beside its P1 record
 //! (`sim_pressure_sensor_P1.csv`, three spacings, sensor top at 0.16 m in its set-up) read
-//! 0.50-0.62 over the same window, so the surge here turns up the wall differently from
-//! theirs; where, is not found yet.
+//! 0.50-0.62 over the same window. So where the surge turns up the wall it differs from
+//! theirs, in a way not found yet.
 
 use slidewave_core::runner::{RunOptions, run};
 use slidewave_core::{Real, build};
@@ -325,22 +325,22 @@ fn buchner_p1_at_0_16_m_and_p2_match_the_records_f64() {
 /// (its P* above the mean of p_a and p_w for fluid moving into the wall) and the repulsive
 /// backstop.
 ///
-/// Measured over 0.75-1.3 s (T* 3.0-5.3, from the impact to the plateau's end) at 0.02 m:
-/// P_x falls by 272.4 N s/m (f64; f32 271.1). The gauges give 229.8 (left 268.5, right
-/// 498.3; f32 229.7), and the wall particles' extrapolated pressures, summed over each
-/// wall's first layer, 234.2. So the gauges miss 8.6% of the right wall's impulse (f32
-/// 8.3%). With `set scheme classic` (plain wall pressure) they miss 1.0%: the missing share
+/// Measured over 0.75-1.3 s (T* 3.0-5.3, from just after the first peak to the plateau's
+/// end) at 0.02 m: P_x falls by 272.4 N s/m (f64; f32 271.1). The gauges give 229.8 (left
+/// 268.5, right 498.3; f32 229.7), and the wall particles' extrapolated pressures, summed
+/// over each wall's first layer, 234.2. So the gauges miss 8.6% of the right wall's impulse
+/// (f32 8.3%). With `set scheme classic` (plain wall pressure) they miss 1.0%: the missing share
 /// is the Riemann wall term's dissipation, a push that no pressure reading shows. The bound
 /// is 12% of the right wall's impulse. It would catch a gauge that misread the wall force
 /// by a third, which is how far P1 at 0.16 m is below its record (see the module doc).
 fn wall_force_balance<T: Real>() -> f64 {
     let scene = load_scenario("buchner-2002-dam-break.sw", None);
-    let (tank, dp) = (scene.domain.max[0], scene.spacing);
+    let (tank, top, dp) = (scene.domain.max[0], scene.domain.max[1], scene.spacing);
     let mut sim = build::<T, 2>(&scene).expect("builds");
     // The gauge pressure integrated up the wall at x, dry points (NaN) and suction as 0.
     let force = |sim: &slidewave_core::Simulation<T, 2>, x: f64| {
         let dy = 0.5 * dp;
-        (0..(1.6 / dy) as usize)
+        (0..(top / dy) as usize)
             .map(|k| {
                 let p = slidewave_core::gauges::pressure_at(sim, &[x, (k as f64 + 0.5) * dy]);
                 if p.is_finite() { p.max(0.0) * dy } else { 0.0 }
