@@ -54,7 +54,7 @@
 //! as high (0.351), or the water's viscosity raised 30-fold (0.341) or 300-fold (0.345).
 //! The WCSPH runs that TrixiParticles' validation folder keeps beside its P1 record
 //! (`sim_pressure_sensor_P1.csv`, three spacings, sensor top at 0.16 m in its set-up) read
-//! 0.50-0.62 over the same window. So where the surge turns up the wall it differs from
+//! 0.49-0.64 over the same window. So where the surge turns up the wall it differs from
 //! theirs, in a way not found yet.
 
 use slidewave_core::runner::{RunOptions, run};
