@@ -329,11 +329,11 @@ fn buchner_p1_at_0_16_m_and_p2_match_the_records_f64() {
 /// end) at 0.02 m: P_x falls by 272.4 N s/m (f64; f32 271.1). The gauges give 229.8 (left
 /// 268.5, right 498.3; f32 229.7), and the wall particles' extrapolated pressures, summed
 /// over each wall's first layer, 234.2. So the gauges miss 8.6% of the right wall's impulse
-/// (f32 8.3%). With `set scheme classic` (plain wall pressure) they miss 1.0%: the missing share
-/// is the Riemann wall term's dissipation, a push that no pressure reading shows. The bound
-/// is 12% of the right wall's impulse. It would catch a gauge that misread the wall force
-/// by a third, which is how far P1 at 0.16 m is below its record (see the module doc).
-fn wall_force_balance<T: Real>() -> f64 {
+/// (f32 8.3%). With `set scheme classic` (plain wall pressure) they miss 1.0%: the missing
+/// share is the Riemann wall term's dissipation, a push that no pressure reading shows. The
+/// bound is 12% of the right wall's impulse. It would catch a gauge that misread the wall
+/// force by a third, which is how far P1 at 0.16 m is below its record (see the module doc).
+fn wall_force_balance<T: Real>() {
     let scene = load_scenario("buchner-2002-dam-break.sw", None);
     let (tank, top, dp) = (scene.domain.max[0], scene.domain.max[1], scene.spacing);
     let mut sim = build::<T, 2>(&scene).expect("builds");
@@ -373,17 +373,15 @@ fn wall_force_balance<T: Real>() -> f64 {
         left - right,
         100.0 * miss
     );
-    miss
+    assert!(miss <= 0.12, "{:.1}% of the wall impulse", 100.0 * miss);
 }
 
 #[test]
 fn buchner_gauges_balance_the_fluid_momentum_f64() {
-    let miss = wall_force_balance::<f64>();
-    assert!(miss <= 0.12, "{:.1}% of the wall impulse", 100.0 * miss);
+    wall_force_balance::<f64>();
 }
 
 #[test]
 fn buchner_gauges_balance_the_fluid_momentum_f32() {
-    let miss = wall_force_balance::<f32>();
-    assert!(miss <= 0.12, "{:.1}% of the wall impulse", 100.0 * miss);
+    wall_force_balance::<f32>();
 }
