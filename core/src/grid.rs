@@ -15,6 +15,11 @@ use rayon::prelude::*;
 /// Cells visited on each side of a point's cell along each axis (cells are half the support).
 const REACH: usize = 2;
 
+/// What the walk's trimming leaves on the safe side, in cells: far more than the rounding of a
+/// position's cell coordinate (about 1e-7 of the coordinate in f32, so 1e-4 cells on a grid
+/// a thousand cells long) and of the cut-off test.
+const TRIM_MARGIN: f64 = 0.01;
+
 /// Cell grid over a box, rebuilt from positions with a counting sort.
 #[derive(Clone, Debug)]
 pub struct CellGrid<T: Real, const D: usize> {
@@ -25,6 +30,10 @@ pub struct CellGrid<T: Real, const D: usize> {
     periodic: [bool; D],
     period: Vector<T, D>,
     support2: T,
+    /// The support (m), for the walk's trimming.
+    support_f64: f64,
+    /// Cell size along each axis (m), for the walk's trimming.
+    cell: [f64; D],
     /// cell_start[c]..cell_start[c + 1] indexes `sorted` for the particles of cell c.
     cell_start: Vec<u32>,
     /// Particle indices ordered by cell (stable within a cell).
@@ -45,6 +54,7 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
         let mut inv_cell = Vector::<T, D>::zeros();
         let mut period = Vector::<T, D>::zeros();
         let mut dims = [1usize; D];
+        let mut sizes = [cell; D];
         let mut per = [false; D];
         for d in 0..D {
             let len = max[d] - min[d];
@@ -53,6 +63,7 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
                 dims[d] = n;
                 origin[d] = T::of(min[d]);
                 inv_cell[d] = T::of(n as f64 / len);
+                sizes[d] = len / n as f64;
                 period[d] = T::of(len);
                 per[d] = true;
             } else {
@@ -75,6 +86,8 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
             periodic: per,
             period,
             support2: T::of(support * support),
+            support_f64: support,
+            cell: sizes,
             cell_start: vec![0; ncells + 1],
             sorted: Vec::new(),
             cell_of: Vec::new(),
@@ -270,24 +283,64 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
         self.support2
     }
 
+    /// The walk's trimming table for `x` in cell `c`: `gap2[d][o + REACH]` is the squared
+    /// distance (m^2) from x to the band of cells at offset o along axis d, less
+    /// [`TRIM_MARGIN`] of a cell, and zero for x's own cell. False (no trimming) when x lies
+    /// outside its cell, i.e. outside the grid, clamped into an edge cell.
+    #[inline(always)]
+    fn gaps(&self, x: &Vector<T, D>, c: &[usize; D], gap2: &mut [[f64; 2 * REACH + 1]; D]) -> bool {
+        for (d, g) in gap2.iter_mut().enumerate() {
+            // Where x lies in its cell along d (0..1), as `coord` computes it.
+            let frac = ((x[d] - self.origin[d]) * self.inv_cell[d]).to_f64() - c[d] as f64;
+            if !(0.0..1.0).contains(&frac) {
+                return false;
+            }
+            for (k, g) in g.iter_mut().enumerate() {
+                let o = k as isize - REACH as isize;
+                let cells = match o {
+                    0 => 0.0,
+                    o if o < 0 => frac - (o + 1) as f64 - TRIM_MARGIN,
+                    o => o as f64 - frac - TRIM_MARGIN,
+                };
+                let m = cells.max(0.0) * self.cell[d];
+                *g = m * m;
+            }
+        }
+        true
+    }
+
     /// Calls `f(run, shift)` for every run of candidate neighbours of `x`, in the order
     /// [`CellGrid::for_each_neighbour`] visits them: `run` holds particle indices (in the
     /// order of `sorted`), and `shift` is the periodic image shift, so that a candidate b's
     /// image next to x is x_b + shift. Candidates may lie outside the support.
+    ///
+    /// In 3D each row of cells along x is trimmed to the cells that the support reaches: a
+    /// row whose band lies a support or more from `x` across the other axes is left empty,
+    /// and a cell at either end of a row whose nearest point lies a support or more from `x`
+    /// is left out (by [`TRIM_MARGIN`] of a cell on the safe side, so no neighbour is lost to
+    /// rounding). A cell left out holds only particles that the cut-off test rejects, so the
+    /// neighbours, and their order, are those of the whole 5^3 block, and the walk tests
+    /// about a third fewer candidates. A point outside the grid (clamped into an edge cell)
+    /// walks the whole block, and so does every 2D walk: there trimming would leave out 14%
+    /// of the candidates, too few to pay for the trimming.
     #[inline(always)]
     pub fn for_each_run<F>(&self, x: &Vector<T, D>, mut f: F)
     where
         F: FnMut(&[u32], Vector<T, D>),
     {
         let c = self.coord(x);
+        // In 2D the trimming leaves out too few candidates (14%) to pay for itself (measured
+        // 3-6% slower), so it is compiled for 3D only.
+        let mut gap2 = [[0f64; 2 * REACH + 1]; D];
+        let trim = D >= 3 && self.gaps(x, &c, &mut gap2);
         // Cells adjacent along x are adjacent in memory, so each row of up to five cells
         // along x is one contiguous run of `sorted`; only the 5^(D-1) rows are enumerated.
         let nx = self.dims[0] as isize;
         let cx = c[0] as isize;
-        // Runs along x as (first cell, last cell, shift along x): one run, or two when a
-        // periodic x axis wraps.
+        // Runs along x as (first cell, last cell, shift along x, offset of the first cell):
+        // one run, or two when a periodic x axis wraps.
         let reach = REACH as isize;
-        let mut runs = [(0usize, 0usize, T::zero()); 2 * REACH + 1];
+        let mut runs = [(0usize, 0usize, T::zero(), 0isize); 2 * REACH + 1];
         let mut nruns = 0;
         if self.periodic[0] {
             for dx in -reach..=reach {
@@ -304,26 +357,32 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
                 if nruns > 0 && runs[nruns - 1].1 + 1 == cd as usize && runs[nruns - 1].2 == sh {
                     runs[nruns - 1].1 = cd as usize;
                 } else {
-                    runs[nruns] = (cd as usize, cd as usize, sh);
+                    runs[nruns] = (cd as usize, cd as usize, sh, dx);
                     nruns += 1;
                 }
             }
         } else {
+            let first = (cx - reach).max(0);
             runs[0] = (
-                (cx - reach).max(0) as usize,
+                first as usize,
                 (cx + reach).min(nx - 1) as usize,
                 T::zero(),
+                first - cx,
             );
             nruns = 1;
         }
+        let support2 = self.support_f64 * self.support_f64;
         let mut off = [0usize; D]; // offsets of axes 1.. as 0..=2 REACH meaning -REACH..=REACH
         'rows: loop {
             let mut row = 0usize;
             let mut shift = Vector::<T, D>::zeros();
             let mut valid = true;
+            let mut across2 = 0.0;
             for d in 1..D {
                 let n = self.dims[d] as isize;
-                let mut cd = c[d] as isize + off[d] as isize - reach;
+                let o = off[d] as isize - reach;
+                across2 += gap2[d][off[d]];
+                let mut cd = c[d] as isize + o;
                 if cd < 0 || cd >= n {
                     if self.periodic[d] {
                         shift[d] = if cd < 0 {
@@ -338,12 +397,29 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
                 }
                 row += cd.max(0) as usize * self.strides[d];
             }
+            // The offsets along x the support reaches in this row, counted without branches
+            // (which way they go depends on where x lies in its cell, in no order a branch
+            // predictor could learn): the gaps grow away from x's own column, so each end
+            // moves in by the number of its cells out of reach. A row out of reach across
+            // the other axes gets lo = 1 > hi: empty runs.
+            let (mut lo, mut hi) = (-reach, reach);
+            if trim {
+                let gx = &gap2[0];
+                let out = |g: f64| isize::from(across2 + g >= support2);
+                let row_out = isize::from(across2 >= support2);
+                lo += (0..REACH).map(|k| out(gx[k])).sum::<isize>() + row_out;
+                hi -= (REACH + 1..=2 * REACH).map(|k| out(gx[k])).sum::<isize>();
+            }
             if valid {
-                for &(first, last, sx) in &runs[..nruns] {
+                for &(first, last, sx, dx) in &runs[..nruns] {
+                    let end = dx + (last - first) as isize;
+                    // b = a - 1 where nothing is left: an empty run, without a branch.
+                    let a = dx.max(lo).min(end + 1);
+                    let b = end.min(hi).max(a - 1);
                     shift[0] = sx;
                     let (s, e) = (
-                        self.cell_start[row + first] as usize,
-                        self.cell_start[row + last + 1] as usize,
+                        self.cell_start[row + first + (a - dx) as usize] as usize,
+                        self.cell_start[row + first + (b + 1 - dx) as usize] as usize,
                     );
                     f(&self.sorted[s..e], shift);
                 }
@@ -495,7 +571,7 @@ mod tests {
         }
     }
 
-    /// `reaches_any` is false exactly where the walk meets no candidate: a few clusters of
+    /// `reaches_any` is false only where the walk meets no candidate: a few clusters of
     /// particles (one across a periodic seam), probed on a fine lattice of points, some
     /// outside the box.
     fn reach_is_the_walk<const D: usize>(periodic: bool) {
@@ -523,7 +599,9 @@ mod tests {
             });
             let mut candidates = 0;
             grid.for_each_run(&x, |run, _| candidates += run.len());
-            assert_eq!(grid.reaches_any(&x), candidates > 0, "at {x:?}");
+            // The reach covers the whole 5^D block, the walk only the cells the support
+            // reaches in it: a point out of reach has no candidate.
+            assert!(grid.reaches_any(&x) || candidates == 0, "at {x:?}");
             if candidates > 0 {
                 with += 1;
             } else {
@@ -535,6 +613,56 @@ mod tests {
         let mut plain = CellGrid::<f64, D>::new(&[0.0; D], &[1.0; D], &per, 0.13);
         plain.rebuild(&pos);
         assert!(plain.reaches_any(&Vector::<f64, D>::from_element(0.5)));
+    }
+
+    /// The trimmed 3D walk tests fewer candidates than the whole 5^3 block holds (a uniform
+    /// cloud: about a third fewer), the 2D walk all of the 5^2 block, and both find the same
+    /// neighbours in the same order as a walk over the whole block.
+    fn trimmed_walk<T: Real, const D: usize>() {
+        let mut rng = Rng(5);
+        let support = 0.1;
+        let mut grid = CellGrid::<T, D>::new(&[0.0; D], &[1.0; D], &[false; D], support);
+        let n = if D == 2 { 4000 } else { 20000 };
+        let pos: Vec<Vector<T, D>> = (0..n)
+            .map(|_| Vector::<T, D>::from_fn(|_, _| T::of(rng.next())))
+            .collect();
+        grid.rebuild(&pos);
+        let (mut trimmed, mut block) = (0usize, 0usize);
+        for x in pos.iter().take(500) {
+            let cx = grid.coord(x);
+            // The whole block's candidates in the walk's order: rows along the last axes,
+            // cells along x, particles in cell order.
+            let mut whole = Vec::new();
+            for &b in &grid.sorted {
+                let cb = grid.coord(&pos[b as usize]);
+                if (0..D).all(|d| cb[d].abs_diff(cx[d]) <= REACH) {
+                    whole.push(((1..D).rev().map(|d| cb[d]).collect::<Vec<_>>(), cb[0], b));
+                }
+            }
+            whole.sort();
+            block += whole.len();
+            let mut walked = Vec::new();
+            grid.for_each_run(x, |run, _| walked.extend_from_slice(run));
+            trimmed += walked.len();
+            let keep = |b: &u32| (*x - pos[*b as usize]).norm_squared() < grid.support2;
+            let want: Vec<u32> = whole.iter().map(|w| w.2).filter(keep).collect();
+            let got: Vec<u32> = walked.iter().copied().filter(keep).collect();
+            assert_eq!(got, want, "at {x:?}");
+        }
+        let ratio = trimmed as f64 / block as f64;
+        if D == 2 {
+            assert_eq!(trimmed, block);
+        } else {
+            assert!(ratio < 0.75, "{trimmed} of {block} candidates ({ratio:.3})");
+        }
+    }
+
+    #[test]
+    fn the_walk_skips_the_cells_out_of_reach() {
+        trimmed_walk::<f64, 2>();
+        trimmed_walk::<f32, 2>();
+        trimmed_walk::<f64, 3>();
+        trimmed_walk::<f32, 3>();
     }
 
     #[test]
