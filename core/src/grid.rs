@@ -4,7 +4,8 @@
 //!
 //! Half-support cells: the 5^D block covers (5/4)^D of the support's square or cube where 3^D
 //! cells of the full support cover (6/4)^D, so a walk tests 31% fewer candidates in 2D and
-//! 42% fewer in 3D, for 5^(D-1) runs of cells along x instead of 3^(D-1).
+//! 42% fewer in 3D, for 5^(D-1) runs of cells along x instead of 3^(D-1). In 3D each run is
+//! cut to the cells the support reaches (`CellGrid::for_each_run`), a third fewer again.
 //!
 //! The order in which neighbours are visited depends only on positions (cells in a fixed order,
 //! particles in a cell by index), so sums are identical for any number of threads.
