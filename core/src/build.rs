@@ -15,6 +15,7 @@ use crate::plan::{ModelPlan, StepLimits};
 use crate::real::{Real, Vector, vector_from};
 use crate::scene::{Friction, Scene, SceneError, Wall, WallHeight, WallModel};
 use crate::sim::{Params, Simulation};
+use crate::skin::Skin;
 use crate::timestep::{DtLimit, DtStats};
 use nalgebra::Vector3;
 use thiserror::Error;
@@ -354,6 +355,7 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
         wall_grid,
         inner_pairs: PairList::default(),
         contact_pairs: PairList::default(),
+        skin: None,
         time: 0.0,
         steps: 0,
         next_dt: (0.0, DtLimit::Cfl),
@@ -367,6 +369,12 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
         sim.least_fill()
     });
     sim.plan = plan;
+    sim.skin = Skin::new(
+        &sim.fluid_grid,
+        &sim.wall_grid,
+        resolution.support(),
+        scene.numerics.neighbour_skin * resolution.dp,
+    );
     sim.prime();
     Ok(sim)
 }

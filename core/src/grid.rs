@@ -42,6 +42,8 @@ pub struct CellGrid<T: Real, const D: usize> {
     cell_of: Vec<u32>,
     /// With [`CellGrid::track_reach`]: per cell, whether a walk from it has a candidate.
     reached: Option<Vec<bool>>,
+    /// What `new` was given (box corners, periodic axes), for [`CellGrid::with_support`].
+    bounds: (Vec<f64>, Vec<f64>, Vec<bool>),
 }
 
 impl<T: Real, const D: usize> CellGrid<T, D> {
@@ -93,7 +95,33 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
             sorted: Vec::new(),
             cell_of: Vec::new(),
             reached: None,
+            bounds: (min.to_vec(), max.to_vec(), periodic.to_vec()),
         }
+    }
+
+    /// Whether every cell is at least half the support wide, so that the 5^D block covers
+    /// the support. Only a periodic axis shorter than 2.5 supports falls short (its cells
+    /// divide its length into five).
+    pub fn covers_its_support(&self) -> bool {
+        self.cell
+            .iter()
+            .all(|&c| c >= 0.5 * self.support_f64 * (1.0 - 1e-12))
+    }
+
+    /// Bytes held by the grid's arrays.
+    pub fn bytes(&self) -> usize {
+        (self.cell_start.capacity() + self.sorted.capacity() + self.cell_of.capacity())
+            * std::mem::size_of::<u32>()
+            + self.reached.as_ref().map_or(0, Vec::capacity)
+    }
+
+    /// An empty grid over the same box for another support (reach tracking kept).
+    pub fn with_support(&self, support: f64) -> Self {
+        let mut g = Self::new(&self.bounds.0, &self.bounds.1, &self.bounds.2, support);
+        if self.reached.is_some() {
+            g.track_reach();
+        }
+        g
     }
 
     /// From the next [`CellGrid::rebuild`] on, keeps for every cell whether a walk from it

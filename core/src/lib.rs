@@ -27,6 +27,7 @@ pub mod runner;
 pub mod scene;
 pub mod shapes;
 pub mod sim;
+pub mod skin;
 pub mod timestep;
 
 pub use build::{BuildError, build};

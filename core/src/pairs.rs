@@ -8,6 +8,12 @@
 //! the same order as the grid walk did: results are bitwise those of the walk, and do not
 //! depend on the thread count (each particle's list is built by one task, in grid order).
 //!
+//! With a skin (`skin`) the grid walk runs only now and then: it gathers every particle's
+//! candidates within the support plus the skin, and each step lists the pairs among them
+//! (`PairList::refresh_two`), which tests about half the candidates the walk does and skips
+//! the walk's bookkeeping. The pairs are then in the candidates' order, the grid's at the
+//! gather, which depends on the positions at the gather and not on how the work is split.
+//!
 //! The list is cut into chunks of [`CHUNK`] particles, each built by one task into its own
 //! buffers (kept from step to step, so a step allocates nothing once the lists have grown),
 //! which leaves no serial phase in the build.
@@ -67,6 +73,12 @@ struct Chunk<T: Real, const D: usize> {
     pairs: Vec<Pair<T, D>>,
     /// Candidates of the particle being listed (reused; see `build`).
     scratch: Vec<Pair<T, D>>,
+    /// Verlet candidates: cand_start[k]..cand_start[k + 1] indexes `cand` and `cand_img`.
+    cand_start: Vec<u32>,
+    cand: Vec<u32>,
+    cand_img: Vec<u8>,
+    /// Image shifts `cand_img` indexes (the first is zero).
+    shifts: Vec<Vector<T, D>>,
 }
 
 /// The set a list's neighbours come from.
@@ -147,6 +159,113 @@ impl<T: Real, const D: usize> Chunk<T, D> {
     }
 }
 
+impl<T: Real, const D: usize> Chunk<T, D> {
+    /// Keeps, for every particle of the `c`-th chunk of `xs`, its candidates in `set`: the
+    /// particles strictly within `set.grid`'s support (the kernel's plus the skin), in the
+    /// grid's visiting order, each with the index of its periodic image shift.
+    fn gather(&mut self, xs: &[Vector<T, D>], c: usize, set: &Set<'_, T, D>) {
+        let (grid, others, same_set) = (set.grid, set.others, set.same_set);
+        let reach2 = grid.support2();
+        self.cand_start.clear();
+        self.cand.clear();
+        self.cand_img.clear();
+        self.shifts.clear();
+        self.shifts.push(Vector::<T, D>::zeros());
+        self.cand_start.push(0);
+        let first = c * CHUNK;
+        let (cand, img, shifts) = (&mut self.cand, &mut self.cand_img, &mut self.shifts);
+        for (a, x) in xs
+            .iter()
+            .enumerate()
+            .take((first + CHUNK).min(xs.len()))
+            .skip(first)
+        {
+            if grid.reaches_any(x) {
+                let own = if same_set { a as u32 } else { u32::MAX };
+                grid.for_each_run(x, |run, shift| {
+                    // At most 3^D shifts: a linear search per run.
+                    let k = shifts.iter().position(|s| *s == shift).unwrap_or_else(|| {
+                        shifts.push(shift);
+                        shifts.len() - 1
+                    }) as u8;
+                    for &b in run {
+                        let r = x - others[b as usize] - shift;
+                        if r.norm_squared() < reach2 && b != own {
+                            cand.push(b);
+                            img.push(k);
+                        }
+                    }
+                });
+            }
+            self.cand_start.push(cand.len() as u32);
+        }
+    }
+
+    /// Lists the pairs of the `c`-th chunk of `xs` with `others` strictly within the kernel's
+    /// support (`support2`, squared) from the candidates of the last [`Chunk::gather`], in
+    /// their order, as [`Chunk::fill`] does from the grid: the same terms, computed the same
+    /// way (x - (x_b + shift), then the compaction, then the kernel on the kept pairs).
+    fn refresh<K: Kernel<T>>(
+        &mut self,
+        kernel: &K,
+        xs: &[Vector<T, D>],
+        c: usize,
+        others: &[Vector<T, D>],
+        support2: T,
+    ) {
+        self.start.clear();
+        self.pairs.clear();
+        self.start.push(0);
+        let first = c * CHUNK;
+        let count = self.cand_start.len().saturating_sub(1);
+        // Without a periodic image (most chunks) the shift is zero, and x - x_b - 0 is
+        // x - x_b to the bit: the loop leaves out the lookup.
+        let unshifted = self.shifts.len() == 1;
+        for k in 0..count {
+            let x = xs[first + k];
+            let (s, e) = (self.cand_start[k] as usize, self.cand_start[k + 1] as usize);
+            if self.scratch.len() < e - s {
+                self.scratch.resize(e - s, Pair::default());
+            }
+            let slots = &mut self.scratch[..e - s];
+            let cand = &self.cand[s..e];
+            let mut kept = 0usize;
+            if unshifted {
+                for &b in cand {
+                    let r = x - others[b as usize];
+                    let r2 = r.norm_squared();
+                    slots[kept] = Pair {
+                        r,
+                        dist: r2,
+                        f: T::zero(),
+                        other: b,
+                    };
+                    kept += usize::from(r2 < support2);
+                }
+            } else {
+                let (img, shifts) = (&self.cand_img[s..e], &self.shifts);
+                for (&b, &i) in cand.iter().zip(img) {
+                    let r = x - others[b as usize] - shifts[i as usize];
+                    let r2 = r.norm_squared();
+                    slots[kept] = Pair {
+                        r,
+                        dist: r2,
+                        f: T::zero(),
+                        other: b,
+                    };
+                    kept += usize::from(r2 < support2);
+                }
+            }
+            for p in &mut self.scratch[..kept] {
+                p.dist = p.dist.sqrt();
+                p.f = kernel.f(p.dist);
+            }
+            self.pairs.extend_from_slice(&self.scratch[..kept]);
+            self.start.push(self.pairs.len() as u32);
+        }
+    }
+}
+
 /// The pairs of one particle set (the fluid) with another (the fluid itself, or the walls)
 /// within the kernel support.
 #[derive(Clone, Debug, Default)]
@@ -215,6 +334,61 @@ impl<T: Real, const D: usize> PairList<T, D> {
             });
     }
 
+    /// Gathers the Verlet candidates (`skin`) of `xs` among themselves into `self`, from
+    /// `grid`, and among `other_xs` into `other`, from `other_grid`: both grids of the
+    /// kernel's support plus the skin, sorted at the current positions. The lists themselves
+    /// come from [`PairList::refresh_two`].
+    pub fn gather_two(
+        &mut self,
+        other: &mut PairList<T, D>,
+        xs: &[Vector<T, D>],
+        grid: &CellGrid<T, D>,
+        other_grid: &CellGrid<T, D>,
+        other_xs: &[Vector<T, D>],
+    ) {
+        self.resize(xs.len());
+        other.resize(xs.len());
+        let same = Set {
+            grid,
+            others: xs,
+            same_set: true,
+        };
+        let set = Set {
+            grid: other_grid,
+            others: other_xs,
+            same_set: false,
+        };
+        self.chunks
+            .par_iter_mut()
+            .zip(other.chunks.par_iter_mut())
+            .enumerate()
+            .for_each(|(c, (a, b))| {
+                a.gather(xs, c, &same);
+                b.gather(xs, c, &set);
+            });
+    }
+
+    /// Lists the pairs of `xs` (into `self`) and of `xs` with `other_xs` (into `other`)
+    /// strictly within the kernel's support, `support2` squared, from the candidates of the
+    /// last [`PairList::gather_two`], which must still hold every such pair (`skin`).
+    pub fn refresh_two<K: Kernel<T>>(
+        &mut self,
+        other: &mut PairList<T, D>,
+        kernel: &K,
+        xs: &[Vector<T, D>],
+        other_xs: &[Vector<T, D>],
+        support2: T,
+    ) {
+        self.chunks
+            .par_iter_mut()
+            .zip(other.chunks.par_iter_mut())
+            .enumerate()
+            .for_each(|(c, (a, b))| {
+                a.refresh(kernel, xs, c, xs, support2);
+                b.refresh(kernel, xs, c, other_xs, support2);
+            });
+    }
+
     fn resize(&mut self, n: usize) {
         self.len = n;
         self.chunks.resize_with(n.div_ceil(CHUNK), Default::default);
@@ -243,13 +417,17 @@ impl<T: Real, const D: usize> PairList<T, D> {
         self.chunks.iter().map(|c| c.pairs.len()).sum()
     }
 
-    /// Bytes the list holds (its buffers' capacities, the build's scratch included).
+    /// Bytes the list holds (its buffers' capacities, the build's scratch and the Verlet
+    /// candidates included).
     pub fn bytes(&self) -> usize {
         self.chunks
             .iter()
             .map(|c| {
                 (c.pairs.capacity() + c.scratch.capacity()) * std::mem::size_of::<Pair<T, D>>()
-                    + c.start.capacity() * std::mem::size_of::<u32>()
+                    + (c.start.capacity() + c.cand_start.capacity() + c.cand.capacity())
+                        * std::mem::size_of::<u32>()
+                    + c.cand_img.capacity()
+                    + c.shifts.capacity() * std::mem::size_of::<Vector<T, D>>()
             })
             .sum()
     }

@@ -294,8 +294,14 @@ pub struct Numerics {
     /// How high the side walls' particles reach (default: as high as the fluid can reach).
     #[serde(default)]
     pub wall_height: WallHeight,
-    /// Reorder particles by cell every so many steps, for memory locality (default 25).
+    /// Reorder particles by cell every so many steps, for memory locality (default 25; 0:
+    /// never). With a neighbour skin they are reordered at each gather instead.
     pub reorder_every: u64,
+    /// The pair lists' Verlet skin in spacings (default 0.6; 0: the grid walk every step):
+    /// the neighbour candidates within the support plus the skin are gathered only when
+    /// particles have moved far enough to need it (`skin`).
+    #[serde(default = "default_neighbour_skin")]
+    pub neighbour_skin: f64,
     /// Largest number of particles the build accepts (default 20 million).
     pub max_particles: u64,
 }
@@ -314,6 +320,14 @@ pub const DEFAULT_SHIFTING_COEF: f64 = 2.0;
 
 fn default_shifting_coef() -> f64 {
     DEFAULT_SHIFTING_COEF
+}
+
+/// Default of [`Numerics::neighbour_skin`], in spacings (measured against other skins in the
+/// `skin` module's doc).
+pub const DEFAULT_NEIGHBOUR_SKIN: f64 = 0.6;
+
+fn default_neighbour_skin() -> f64 {
+    DEFAULT_NEIGHBOUR_SKIN
 }
 
 impl Default for Numerics {
@@ -338,6 +352,7 @@ impl Default for Numerics {
             shifting_coef: DEFAULT_SHIFTING_COEF,
             wall_height: WallHeight::Reach,
             reorder_every: 25,
+            neighbour_skin: DEFAULT_NEIGHBOUR_SKIN,
             max_particles: 20_000_000,
         }
     }
@@ -838,6 +853,13 @@ impl Scene {
             return Err(SceneError::NotFinite {
                 what: "max_excluded (a fraction from 0 to 1 of the fluid mass)".into(),
                 value: n.max_excluded,
+            });
+        }
+        // A skin of several spacings multiplies the candidates (and their memory) for no gain.
+        if !(0.0..=4.0).contains(&n.neighbour_skin) {
+            return Err(SceneError::NotFinite {
+                what: "neighbour_skin (0 to 4 spacings)".into(),
+                value: n.neighbour_skin,
             });
         }
         if let Some(e) = self.output.vtk_every {

@@ -32,6 +32,7 @@ use crate::physics::{Contact, FluidView, Inner, WallView, const_dispatch, dummy_
 use crate::plan::ModelPlan;
 use crate::real::{Real, Vector};
 use crate::resolution::{KernelVisitor, Resolution};
+use crate::skin::Skin;
 use crate::timestep::{DtCandidates, DtLimit, DtStats};
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -114,6 +115,9 @@ pub struct Simulation<T: Real, const D: usize> {
     pub(crate) inner_pairs: PairList<T, D>,
     /// Every fluid particle's wall neighbours at the current positions.
     pub(crate) contact_pairs: PairList<T, D>,
+    /// When the pair lists' Verlet candidates are gathered again (`skin`); None: the grid
+    /// walk every step.
+    pub(crate) skin: Option<Skin<T, D>>,
     /// Simulated time (s).
     pub time: f64,
     /// Steps taken.
@@ -170,9 +174,12 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     }
 
     /// Bytes held by the pair lists (they grow and shrink with the number of pairs; about
-    /// 40 bytes a pair in 2D f64, 20 in 2D f32, 48 and 24 in 3D).
+    /// 40 bytes a pair in 2D f64, 20 in 2D f32, 48 and 24 in 3D), their Verlet candidates
+    /// (5 bytes each) and the skin's grids and positions.
     pub fn pair_list_bytes(&self) -> usize {
-        self.inner_pairs.bytes() + self.contact_pairs.bytes()
+        self.inner_pairs.bytes()
+            + self.contact_pairs.bytes()
+            + self.skin.as_ref().map_or(0, Skin::bytes)
     }
 
     /// Pressures (Tait) and volumes from densities.
@@ -256,6 +263,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     /// Computes accelerations (and wall states) for the current state; called once by the
     /// builder so the first kick has a^0, and usable after external changes to the state.
     pub fn prime(&mut self) {
+        self.forget_candidates();
         self.fluid_grid.rebuild(&self.fluid.pos);
         self.with_kernel(|s, k| k.find_pairs(s));
         self.update_pressure();
@@ -269,8 +277,23 @@ impl<T: Real, const D: usize> Simulation<T, D> {
 
     /// Sorts both grids at the current positions (after a checkpoint's state is restored).
     pub(crate) fn regrid(&mut self) {
+        self.forget_candidates();
         self.fluid_grid.rebuild(&self.fluid.pos);
         self.wall_grid.rebuild(&self.walls.pos);
+    }
+
+    /// The pair lists' Verlet candidates no longer belong to the particles (reordered,
+    /// excluded, restored, written to a checkpoint): the next step gathers them again.
+    pub fn forget_candidates(&self) {
+        if let Some(v) = &self.skin {
+            v.forget();
+        }
+    }
+
+    /// How many times the pair lists' Verlet candidates were gathered (None: no skin, the
+    /// grid walk every step).
+    pub fn candidate_gathers(&self) -> Option<u64> {
+        self.skin.as_ref().map(Skin::gathers)
     }
 
     /// Moves every body's particles (position, velocity, acceleration) to its current state
@@ -445,10 +468,19 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     grid.wrap(x);
                 });
         }
-        if self.params.reorder_every > 0 && self.steps.is_multiple_of(self.params.reorder_every) {
+        // With a skin the fluid is reordered when its candidates are gathered again (`skin`).
+        let reorder = match &self.skin {
+            Some(v) => self.params.reorder_every > 0 && !v.holds(&self.fluid.pos, &self.walls.pos),
+            None => {
+                self.params.reorder_every > 0
+                    && self.steps.is_multiple_of(self.params.reorder_every)
+            }
+        };
+        if reorder {
             self.fluid_grid.rebuild(&self.fluid.pos);
             let order = self.fluid_grid.order().to_vec();
             self.fluid.permute(&order);
+            self.forget_candidates();
         }
         self.fluid_grid.rebuild(&self.fluid.pos);
         let t_new = self.time + dt_f;
@@ -558,6 +590,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 indices.push(*i);
             }
             self.fluid.remove(&indices);
+            self.forget_candidates();
             // The gauges of this step and the next step's sums must not see them.
             self.fluid_grid.rebuild(&self.fluid.pos);
             (vmax2, amax2) = self.speed_maxima();
@@ -727,6 +760,27 @@ where
 impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K> {
     /// The pair lists at the current positions; the grids must be sorted at them.
     fn find_pairs(&self, s: &mut Simulation<T, D>) {
+        if let Some(mut v) = s.skin.take() {
+            if !v.holds(&s.fluid.pos, &s.walls.pos) {
+                v.regather(&s.fluid.pos, &s.walls.pos);
+                s.inner_pairs.gather_two(
+                    &mut s.contact_pairs,
+                    &s.fluid.pos,
+                    &v.fluid_grid,
+                    &v.wall_grid,
+                    &s.walls.pos,
+                );
+            }
+            s.inner_pairs.refresh_two(
+                &mut s.contact_pairs,
+                &self.0,
+                &s.fluid.pos,
+                &s.walls.pos,
+                s.fluid_grid.support2(),
+            );
+            s.skin = Some(v);
+            return;
+        }
         s.inner_pairs.build_two(
             &mut s.contact_pairs,
             &self.0,

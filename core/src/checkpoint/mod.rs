@@ -204,6 +204,10 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 
 /// Writes a checkpoint of `sim` and the runner's `position` to `dir` ([`FILE`]), after
 /// renaming the one there to [`PREVIOUS`]. Returns the file's size in bytes.
+///
+/// The checkpoint does not hold the pair lists' Verlet candidates (`skin`): a restored
+/// simulation gathers them at its first step, so `sim` is made to gather at its next step
+/// too, and the run and its restart go on bitwise identical.
 pub fn write<T: Real, const D: usize>(
     dir: &Path,
     sim: &Simulation<T, D>,
@@ -222,6 +226,7 @@ pub fn write<T: Real, const D: usize>(
     e.str(job);
     encode_position(position, &mut e);
     state::encode(sim, &mut e);
+    sim.forget_candidates();
     let payload = e.buf;
     let path = dir.join(FILE);
     if path.exists() {
