@@ -312,26 +312,9 @@ impl<T: Real, const D: usize> PairList<T, D> {
         other_grid: &CellGrid<T, D>,
         other_xs: &[Vector<T, D>],
     ) {
-        self.resize(xs.len());
-        other.resize(xs.len());
-        let same = Set {
-            grid,
-            others: xs,
-            same_set: true,
-        };
-        let set = Set {
-            grid: other_grid,
-            others: other_xs,
-            same_set: false,
-        };
-        self.chunks
-            .par_iter_mut()
-            .zip(other.chunks.par_iter_mut())
-            .enumerate()
-            .for_each(|(c, (a, b))| {
-                a.fill(kernel, xs, c, &same);
-                b.fill(kernel, xs, c, &set);
-            });
+        self.for_each_chunk_of_two(other, xs, (grid, other_grid, other_xs), |chunk, c, set| {
+            chunk.fill(kernel, xs, c, set);
+        });
     }
 
     /// Gathers the Verlet candidates (`skin`) of `xs` among themselves into `self`, from
@@ -346,6 +329,23 @@ impl<T: Real, const D: usize> PairList<T, D> {
         other_grid: &CellGrid<T, D>,
         other_xs: &[Vector<T, D>],
     ) {
+        self.for_each_chunk_of_two(other, xs, (grid, other_grid, other_xs), |chunk, c, set| {
+            chunk.gather(xs, c, set);
+        });
+    }
+
+    /// Runs `op(chunk, c, set)` on every chunk c of `self` with `xs` itself as the set (from
+    /// `grid`) and on the same chunk of `other` with `other_xs` (from `other_grid`), one task
+    /// for both: a fork and join less per step than two parallel loops.
+    fn for_each_chunk_of_two<F>(
+        &mut self,
+        other: &mut PairList<T, D>,
+        xs: &[Vector<T, D>],
+        (grid, other_grid, other_xs): (&CellGrid<T, D>, &CellGrid<T, D>, &[Vector<T, D>]),
+        op: F,
+    ) where
+        F: Fn(&mut Chunk<T, D>, usize, &Set<'_, T, D>) + Sync + Send,
+    {
         self.resize(xs.len());
         other.resize(xs.len());
         let same = Set {
@@ -363,8 +363,8 @@ impl<T: Real, const D: usize> PairList<T, D> {
             .zip(other.chunks.par_iter_mut())
             .enumerate()
             .for_each(|(c, (a, b))| {
-                a.gather(xs, c, &same);
-                b.gather(xs, c, &set);
+                op(a, c, &same);
+                op(b, c, &set);
             });
     }
 
