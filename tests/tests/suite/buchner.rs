@@ -26,8 +26,15 @@
 //! |---|---|---|---|---|---|---|---|---|
 //! | 0.02 m | f64 | 0.91 (1.32x) | 0.511 (-5.2%) | 0.47 (0.68x) | 0.337 (-37.7%) | 0.063 / 0.042 | 0.39 (1.64x) | 0.235 (+24%) |
 //! | 0.02 m | f32 | 0.91 (1.32x) | 0.511 (-5.3%) | 0.43 (0.62x) | 0.341 (-36.9%) | 0.066 / 0.044 | 0.44 (1.85x) | 0.241 (+27%) |
-//! | 0.01 m | f64 | 0.52 (0.75x) | 0.541 (+0.2%) | 0.23 (0.33x) | 0.357 (-33.9%) | 0.048 / 0.033 | 0.36 (1.51x) | 0.228 (+20%) |
-//! | 0.01 m | f32 | 0.51 (0.74x) | 0.542 (+0.4%) | 0.22 (0.32x) | 0.358 (-33.7%) | 0.036 / 0.025 | 0.34 (1.45x) | 0.223 (+17%) |
+//! | 0.01 m | f64 | 0.52 (0.75x) | 0.541 (+0.1%) | 0.23 (0.33x) | 0.357 (-33.9%) | 0.048 / 0.033 | 0.35 (1.48x) | 0.228 (+20%) |
+//! | 0.01 m | f32 | 0.70 (1.02x) | 0.542 (+0.4%) | 0.30 (0.44x) | 0.358 (-33.8%) | 0.051 / 0.034 | 0.36 (1.55x) | 0.226 (+19%) |
+//!
+//! The 0.01 m rows are those with the pair lists' Verlet candidates, whose sums add the same
+//! terms in another order. Before them the f32 row read 0.51 (0.74x) at 0.12 m and 0.22
+//! (0.32x) at 0.16 m, the f64 row the same figures as now: the first peaks move by a
+//! third with the rounding of the sums, where the means move by 1.3% at most. So the first
+//! peak is not a figure that this resolution settles, and neither test of it runs by
+//! default.
 //!
 //! (With the shifting of the previous release, which shifted the third layer under the
 //! surface along its whole gradient, 0.01 m gave 0.82x / 0.79x at 0.12 m and P2 1.87x / 7.9x;
@@ -36,9 +43,10 @@
 //! Before the wall Riemann problem (the wall pressure term plain, the repulsive backstop
 //! stopping the surge), the first peak was a spike of the wall's ringing, 0.59 to 1.49 at
 //! 0.12 m between f32 and f64 at 0.01 m, and the noise 0.067 / 0.047. Now the signal at
-//! 0.01 m rises without ringing and f32 and f64 agree to 0.02 rho g H. At 0.12 m the mean
-//! holds at 0.01 m and the first peak is on the bound (0.75x f64, 0.74x f32); the pressure
-//! there rises more slowly than in the experiment
+//! 0.01 m rises without ringing; f32 and f64 agreed to 0.02 rho g H before the sums' order
+//! changed, and now differ by 0.19 at the first peak at 0.12 m and by 0.001 in its mean.
+//! At 0.12 m the mean holds at 0.01 m and the first peak is on the bound in f64 (0.75x; f32
+//! 1.02x); in f64 the pressure there rises more slowly than in the experiment
 //! (0.17 at T* = 2.7 and 0.46 at 2.9, where the record has 0.66 and 0.67), so the window's
 //! largest value (0.56 with the earlier shifting) comes late (T* = 3.03) and is not the
 //! experiment's impact peak. At
@@ -339,13 +347,13 @@ fn targets<T: Real>(which: &[usize]) {
 }
 
 #[test]
-#[ignore = "does not match yet (0.01 m, f64): first peak 0.516 against 0.691 (0.75x), just outside the 25% bound; mean +0.2%"]
+#[ignore = "does not match yet (0.01 m, f64): first peak 0.516 against 0.691 (0.75x), just outside the 25% bound; mean +0.1%"]
 fn buchner_p1_at_0_2_h_meets_the_targets_f64() {
     targets::<f64>(&[0]);
 }
 
 #[test]
-#[ignore = "does not match yet (0.01 m, f32): first peak 0.514 against 0.691 (0.74x), outside the 25% bound; mean +0.4%"]
+#[ignore = "long (0.01 m, about a minute on two cores) and not settled: first peak 0.704 against 0.691 (1.02x), mean +0.4%, but 0.514 (0.74x) before the sums' order changed (the module doc)"]
 fn buchner_p1_at_0_2_h_meets_the_targets_f32() {
     targets::<f32>(&[0]);
 }
@@ -359,7 +367,7 @@ fn buchner_p1_at_0_16_m_and_p2_match_the_records_f64() {
 /// At 0.01 m the means at 0.16 m and at P2 within 10% of TrixiParticles' reference runs
 /// (module doc): 10% because their three runs, from H/40 to H/320 and with two schemes, spread
 /// by 1% at P1 and 6% at P2. Measured: 0.357 at 0.16 m (-5.8%) and 0.228 at P2 (+4.1%) in
-/// f64, 0.358 (-5.5%) and 0.223 (+1.8%) in f32.
+/// f64, 0.358 (-5.5%) and 0.226 (+3.2%) in f32 (0.223, +1.8%, before the Verlet candidates).
 fn against_other_code<T: Real>() {
     let Some([_, high, p2]) = compare(
         &format!("buchner {} 0.01 m", T::NAME),
@@ -378,7 +386,7 @@ fn buchner_p1_at_0_16_m_and_p2_match_another_code_f64() {
 }
 
 #[test]
-#[ignore = "long: 0.01 m to T* = 7.3 (about a minute on two cores); measured -5.5% at 0.16 m, +1.8% at P2"]
+#[ignore = "long: 0.01 m to T* = 7.3 (about a minute on two cores); measured -5.5% at 0.16 m, +3.2% at P2"]
 fn buchner_p1_at_0_16_m_and_p2_match_another_code_f32() {
     against_other_code::<f32>();
 }

@@ -3,7 +3,7 @@
 //! front reaches the far wall.
 //!
 //! Measured (40 particles across the column height, f32 and f64 alike): the simulated front
-//! leads the experiment by 10-17% over 0.8 <= T <= 2.3 (RMS 13.3% with particle shifting,
+//! leads the experiment by 10-17% over 0.8 <= T <= 2.3 (RMS 13.2% with particle shifting,
 //! 14.0% without), while its speed dZ/dT over
 //! the same range is within 7% of the experiment's. The lead forms during the
 //! release (T < 1.2): Martin & Moyce's column was released by removing a retaining plate,
@@ -80,13 +80,13 @@ fn martin_moyce_rms<T: Real>() {
 }
 
 #[test]
-#[ignore = "measured gap: RMS front error 13.3% against the 8% target (release transient of the experiment, see the module doc)"]
+#[ignore = "measured gap: RMS front error 13.2% against the 8% target (release transient of the experiment, see the module doc)"]
 fn dam_break_front_matches_martin_moyce_f64() {
     martin_moyce_rms::<f64>();
 }
 
 #[test]
-#[ignore = "measured gap: RMS front error 13.3% against the 8% target (release transient of the experiment, see the module doc)"]
+#[ignore = "measured gap: RMS front error 13.2% against the 8% target (release transient of the experiment, see the module doc)"]
 fn dam_break_front_matches_martin_moyce_f32() {
     martin_moyce_rms::<f32>();
 }
