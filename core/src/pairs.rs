@@ -148,15 +148,50 @@ impl<T: Real, const D: usize> Chunk<T, D> {
                 }
                 kept += k;
             });
-            // The kernel for the kept pairs only, in a loop without the cut-off.
-            for p in &mut scratch[..kept] {
-                p.dist = p.dist.sqrt();
-                p.f = kernel.f(p.dist);
-            }
-            chunk.pairs.extend_from_slice(&scratch[..kept]);
-            chunk.start.push(chunk.pairs.len() as u32);
+            chunk.close_particle(kernel, kept);
         }
     }
+
+    /// Ends the list of the particle whose candidates fill the first `kept` slots of
+    /// `scratch` (with |x_ab|^2 in `dist`): the kernel for the kept pairs only, in a loop
+    /// without the cut-off, then the pairs onto the chunk's list.
+    #[inline(always)]
+    fn close_particle<K: Kernel<T>>(&mut self, kernel: &K, kept: usize) {
+        for p in &mut self.scratch[..kept] {
+            p.dist = p.dist.sqrt();
+            p.f = kernel.f(p.dist);
+        }
+        self.pairs.extend_from_slice(&self.scratch[..kept]);
+        self.start.push(self.pairs.len() as u32);
+    }
+}
+
+/// Writes every candidate b of `cand` (its image x_b + shift(j) for the j-th) to the next
+/// free slot of `slots` with r = x - (x_b + shift) and |r|^2 in `dist`, keeping the slot only
+/// when the candidate lies strictly within `support2`: the branch-free compaction of
+/// [`Chunk::fill`]. Returns the number kept.
+#[inline(always)]
+fn compact<T: Real, const D: usize>(
+    slots: &mut [Pair<T, D>],
+    x: Vector<T, D>,
+    others: &[Vector<T, D>],
+    cand: &[u32],
+    shift: impl Fn(usize) -> Vector<T, D>,
+    support2: T,
+) -> usize {
+    let mut kept = 0usize;
+    for (j, &b) in cand.iter().enumerate() {
+        let r = x - others[b as usize] - shift(j);
+        let r2 = r.norm_squared();
+        slots[kept] = Pair {
+            r,
+            dist: r2,
+            f: T::zero(),
+            other: b,
+        };
+        kept += usize::from(r2 < support2);
+    }
+    kept
 }
 
 impl<T: Real, const D: usize> Chunk<T, D> {
@@ -219,7 +254,7 @@ impl<T: Real, const D: usize> Chunk<T, D> {
         let first = c * CHUNK;
         let count = self.cand_start.len().saturating_sub(1);
         // Without a periodic image (most chunks) the shift is zero, and x - x_b - 0 is
-        // x - x_b to the bit: the loop leaves out the lookup.
+        // x - x_b to the bit: the loop leaves out the shift's lookup.
         let unshifted = self.shifts.len() == 1;
         for k in 0..count {
             let x = xs[first + k];
@@ -229,39 +264,27 @@ impl<T: Real, const D: usize> Chunk<T, D> {
             }
             let slots = &mut self.scratch[..e - s];
             let cand = &self.cand[s..e];
-            let mut kept = 0usize;
-            if unshifted {
-                for &b in cand {
-                    let r = x - others[b as usize];
-                    let r2 = r.norm_squared();
-                    slots[kept] = Pair {
-                        r,
-                        dist: r2,
-                        f: T::zero(),
-                        other: b,
-                    };
-                    kept += usize::from(r2 < support2);
-                }
+            let kept = if unshifted {
+                compact(
+                    slots,
+                    x,
+                    others,
+                    cand,
+                    |_| Vector::<T, D>::zeros(),
+                    support2,
+                )
             } else {
                 let (img, shifts) = (&self.cand_img[s..e], &self.shifts);
-                for (&b, &i) in cand.iter().zip(img) {
-                    let r = x - others[b as usize] - shifts[i as usize];
-                    let r2 = r.norm_squared();
-                    slots[kept] = Pair {
-                        r,
-                        dist: r2,
-                        f: T::zero(),
-                        other: b,
-                    };
-                    kept += usize::from(r2 < support2);
-                }
-            }
-            for p in &mut self.scratch[..kept] {
-                p.dist = p.dist.sqrt();
-                p.f = kernel.f(p.dist);
-            }
-            self.pairs.extend_from_slice(&self.scratch[..kept]);
-            self.start.push(self.pairs.len() as u32);
+                compact(
+                    slots,
+                    x,
+                    others,
+                    cand,
+                    |j| shifts[img[j] as usize],
+                    support2,
+                )
+            };
+            self.close_particle(kernel, kept);
         }
     }
 }
