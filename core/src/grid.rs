@@ -346,7 +346,7 @@ impl<T: Real, const D: usize> CellGrid<T, D> {
     /// In 3D each row of cells along x is trimmed to the cells that the support reaches: a
     /// row whose band lies a support or more from `x` across the other axes is left empty,
     /// and a cell at either end of a row whose nearest point lies a support or more from `x`
-    /// is left out (by [`TRIM_MARGIN`] of a cell on the safe side, so no neighbour is lost to
+    /// is left out (by a hundredth of a cell on the safe side, so no neighbour is lost to
     /// rounding). A cell left out holds only particles that the cut-off test rejects, so the
     /// neighbours, and their order, are those of the whole 5^3 block, and the walk tests
     /// about a third fewer candidates. A point outside the grid (clamped into an edge cell)

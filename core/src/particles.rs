@@ -77,7 +77,7 @@ impl<T: Real, const D: usize> FluidParticles<T, D> {
         self.pos.is_empty()
     }
 
-    /// Reorders every array by `order` (new index i takes old index order[i]).
+    /// Reorders every array by `order` (new index i takes old index `order[i]`).
     pub fn permute(&mut self, order: &[u32]) {
         fn apply<X: Copy + Send + Sync>(v: &mut Vec<X>, order: &[u32]) {
             let old = std::mem::take(v);

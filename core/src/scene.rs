@@ -128,7 +128,7 @@ pub struct HeightField {
     pub cell: [f64; 2],
     /// Node counts along x and y (each >= 2).
     pub nodes: [usize; 2],
-    /// Heights, `nodes[0] * nodes[1]` values, index i + j nodes[0] (m).
+    /// Heights, `nodes[0] * nodes[1]` values, index `i + j * nodes[0]` (m).
     pub z: Vec<f64>,
 }
 
