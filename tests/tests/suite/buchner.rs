@@ -28,13 +28,22 @@
 //! | 0.02 m | f32 | 0.91 (1.32x) | 0.511 (-5.3%) | 0.43 (0.62x) | 0.341 (-36.9%) | 0.066 / 0.044 | 0.44 (1.85x) | 0.241 (+27%) |
 //! | 0.01 m | f64 | 0.52 (0.75x) | 0.541 (+0.1%) | 0.23 (0.33x) | 0.357 (-33.9%) | 0.048 / 0.033 | 0.35 (1.48x) | 0.228 (+20%) |
 //! | 0.01 m | f32 | 0.70 (1.02x) | 0.542 (+0.4%) | 0.30 (0.44x) | 0.358 (-33.8%) | 0.051 / 0.034 | 0.36 (1.55x) | 0.226 (+19%) |
+//! | 0.005 m | f64 | 0.54 (0.78x) | 0.554 (+2.7%) | 0.23 (0.33x) | 0.366 (-32.2%) | 0.050 / 0.035 | 0.33 (1.41x) | 0.225 (+19%) |
+//! | 0.005 m | f32 | 0.55 (0.79x) | 0.557 (+3.1%) | 0.24 (0.35x) | 0.369 (-31.8%) | 0.043 / 0.030 | 0.50 (2.11x) | 0.227 (+19%) |
+//!
+//! At 0.005 m (H/120, 32,208 particles, 31,000 steps to T* = 6.3) f64 and f32, whose sums
+//! round differently, agree on the first peak at 0.12 m to 0.007 rho g H, where at 0.01 m
+//! they differed by 0.19. Both are inside the 25% bound, and the mean there stays within
+//! 3.1% of the record. The other figures hardly move from 0.01 m: the mean at 0.16 m a third
+//! low, the P2 mean 19% high. P2's largest value in f32 comes at T* = 6.1, near the window's
+//! end (f64: 0.33 at T* = 5.9).
 //!
 //! The 0.01 m rows are those with the pair lists' Verlet candidates, whose sums add the same
 //! terms in another order. Before them the f32 row read 0.51 (0.74x) at 0.12 m and 0.22
 //! (0.32x) at 0.16 m, the f64 row the same figures as now: the first peaks move by a
 //! third with the rounding of the sums, where the means move by 1.3% at most. So the first
-//! peak is not a figure that this resolution settles, and neither test of it runs by
-//! default.
+//! peak is not a figure that 0.01 m settles; 0.005 m does (above). None of these tests runs
+//! by default.
 //!
 //! (With the shifting of the previous release, which shifted the third layer under the
 //! surface along its whole gradient, 0.01 m gave 0.82x / 0.79x at 0.12 m and P2 1.87x / 7.9x;
@@ -324,13 +333,13 @@ fn buchner_plateau_and_noise_at_0_02_m_f32() {
     coarse::<f32>();
 }
 
-/// The targets at 0.01 m (first peak within 25%, mean after impact within 10%) at
+/// The targets at `spacing` (first peak within 25%, mean after impact within 10%) at
 /// the probes `which` of `PROBES`.
-fn targets<T: Real>(which: &[usize]) {
+fn targets<T: Real>(spacing: f64, which: &[usize]) {
     let Some(all) = compare(
-        &format!("buchner {} 0.01 m", T::NAME),
+        &format!("buchner {} {spacing} m", T::NAME),
         &simulate::<T>(
-            Some(0.01),
+            Some(spacing),
             &which
                 .iter()
                 .map(|k| format!("probe{k}"))
@@ -349,19 +358,33 @@ fn targets<T: Real>(which: &[usize]) {
 #[test]
 #[ignore = "does not match yet (0.01 m, f64): first peak 0.516 against 0.691 (0.75x), just outside the 25% bound; mean +0.1%"]
 fn buchner_p1_at_0_2_h_meets_the_targets_f64() {
-    targets::<f64>(&[0]);
+    targets::<f64>(0.01, &[0]);
 }
 
 #[test]
 #[ignore = "long (0.01 m, about a minute on two cores) and not settled: first peak 0.704 against 0.691 (1.02x), mean +0.4%, but 0.514 (0.74x) before the sums' order changed (the module doc)"]
 fn buchner_p1_at_0_2_h_meets_the_targets_f32() {
-    targets::<f32>(&[0]);
+    targets::<f32>(0.01, &[0]);
+}
+
+// At 0.005 m (H/120) f64 and f32 agree on the first peak at 0.12 m: 0.539 and 0.546 (0.78x
+// and 0.79x), the means +2.7% and +3.1% (the module doc).
+#[test]
+#[ignore = "long: 0.005 m to T* = 7.3, 18 minutes for both precisions at once on two cores; measured first peak 0.539 (0.78x), mean +2.7%"]
+fn buchner_p1_at_0_2_h_meets_the_targets_at_0_005_m_f64() {
+    targets::<f64>(0.005, &[0]);
+}
+
+#[test]
+#[ignore = "long: 0.005 m to T* = 7.3, 18 minutes for both precisions at once on two cores; measured first peak 0.546 (0.79x), mean +3.1%"]
+fn buchner_p1_at_0_2_h_meets_the_targets_at_0_005_m_f32() {
+    targets::<f32>(0.005, &[0]);
 }
 
 #[test]
 #[ignore = "does not match yet (0.01 m, f64): P1 at 0.16 m first peak 0.33x, mean after impact -34%; P2 first peak 1.51x, mean +20%; another code reads the same (see the module doc)"]
 fn buchner_p1_at_0_16_m_and_p2_match_the_records_f64() {
-    targets::<f64>(&[1, 2]);
+    targets::<f64>(0.01, &[1, 2]);
 }
 
 /// At 0.01 m the means at 0.16 m and at P2 within 10% of TrixiParticles' reference runs
