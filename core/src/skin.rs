@@ -34,8 +34,9 @@
 //! A first version (with a shift lookup for every candidate, and the reorder every 25 steps
 //! forcing a gather of its own) gave at dp 0.02 in 2D 1.15 / 1.02 with s = 0.6 dp and
 //! 1.07 / 1.03 with s = 1.0 dp, where the candidates are 1.78 times the neighbours and the
-//! gathers 27% fewer (80 against 110 over the run's 1,731 steps). The pair lists' bytes grow by the candidates (5 bytes each): `check`
-//! gives 9.1 MB for the bundled 2D dam break where the walk every step took 7.2 MB.
+//! gathers 27% fewer (80 against 110 over the run's 1,731 steps). The pair lists' bytes grow
+//! by the candidates (5 bytes each): `check` gives 9.1 MB for the bundled 2D dam break where
+//! the walk every step took 7.2 MB.
 
 use crate::grid::CellGrid;
 use crate::real::{Real, Vector};
