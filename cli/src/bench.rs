@@ -16,6 +16,7 @@ use crate::progress::Reporter;
 use crate::solve::{SolveError, solve};
 use serde::{Deserialize, Serialize};
 use slidewave_cases::{benchmark_dam_break, benchmark_dam_break_3d};
+use slidewave_core::phase_times::PhaseReport;
 use slidewave_core::runner::RunOptions;
 use slidewave_core::scene::Scene;
 use std::path::Path;
@@ -78,6 +79,10 @@ pub struct Row {
     pub simulated_s_per_wall_s: f64,
     /// Front at the end time (m): the largest fluid x plus half a spacing.
     pub front_m: f64,
+    /// Wall seconds per phase of the steps (this build's runs; not in the CSV, and absent
+    /// from earlier versions' benches).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub step_phases: Option<PhaseReport>,
 }
 
 fn two() -> usize {
@@ -160,6 +165,7 @@ pub fn run(grid: &Grid, s: &Settings<'_>) -> ExitCode {
     }
     let rows: Vec<Row> = ours.iter().map(|r| median(r)).collect();
     print_table(&rows, until);
+    print_phases(&rows);
     let baseline: Option<(Vec<Row>, &str)> = if s.baseline_binary.is_some() {
         Some((
             theirs.iter().map(|r| median(r)).collect(),
@@ -215,6 +221,7 @@ fn run_one(
                 particle_steps_per_s: r.particle_steps_per_second,
                 simulated_s_per_wall_s: speed(until, r.wall_seconds),
                 front_m: o.front,
+                step_phases: Some(r.step_phases),
             })
         }
         Err(SolveError::Build(e)) => {
@@ -317,6 +324,44 @@ fn print_table(rows: &[Row], until: f64) {
             r.particle_steps_per_s,
             r.simulated_s_per_wall_s,
             r.front_m
+        );
+    }
+}
+
+/// Where each row's steps spend their wall time (`slidewave_core::phase_times`), as shares of
+/// the steps' time, and the steps' share of the run's wall time (the rest is output and
+/// progress).
+fn print_phases(rows: &[Row]) {
+    let Some(first) = rows.iter().find_map(|r| r.step_phases) else {
+        return;
+    };
+    let names: Vec<&str> = first.phases().iter().map(|(n, _)| *n).collect();
+    println!("\nwhere the steps' time goes (% of the steps' wall time, this build):");
+    println!(
+        "| case | dp (m) | precision | threads | {} | steps / wall |",
+        names.join(" | ")
+    );
+    println!("|---|---|---|---|{}---|", "---|".repeat(names.len()));
+    for r in rows {
+        let Some(p) = r.step_phases else { continue };
+        let total = p.steps_s.max(f64::MIN_POSITIVE);
+        let shares: Vec<String> = p
+            .phases()
+            .iter()
+            .map(|(_, s)| format!("{:.1}", 100.0 * s / total))
+            .collect();
+        println!(
+            "| {}D | {} | {} | {} | {} | {:.3} |",
+            r.dimension,
+            r.spacing_m,
+            r.precision,
+            r.threads,
+            shares.join(" | "),
+            if r.wall_s > 0.0 {
+                p.steps_s / r.wall_s
+            } else {
+                0.0
+            }
         );
     }
 }
@@ -476,6 +521,7 @@ fn read_csv_text(text: &str) -> Result<Vec<Row>, String> {
             particle_steps_per_s: num(7)?,
             simulated_s_per_wall_s: 0.0,
             front_m: num(8)?,
+            step_phases: None,
         });
     }
     Ok(rows)
@@ -498,6 +544,12 @@ mod tests {
             particle_steps_per_s: 6518.0 * 1731.0 / wall,
             simulated_s_per_wall_s: 0.2 / wall,
             front_m: 1.44157,
+            step_phases: Some(PhaseReport {
+                neighbours_s: 0.3 * wall,
+                forces_s: 0.6 * wall,
+                steps_s: 0.9 * wall,
+                ..PhaseReport::default()
+            }),
         }
     }
 
@@ -536,6 +588,19 @@ mod tests {
         let path = dir.join("b.json");
         std::fs::write(&path, serde_json::to_string(&report).unwrap()).unwrap();
         assert_eq!(read_baseline(&path).unwrap(), vec![row(5.0)]);
+        // A bench of a version without the phases reads back without them.
+        let earlier = Row {
+            step_phases: None,
+            ..row(5.0)
+        };
+        let text = serde_json::to_string(&Report {
+            rows: vec![earlier.clone()],
+            ..report
+        })
+        .unwrap();
+        assert!(!text.contains("step_phases"));
+        std::fs::write(&path, text).unwrap();
+        assert_eq!(read_baseline(&path).unwrap(), vec![earlier]);
         std::fs::write(&path, "{ not json").unwrap();
         assert!(
             read_baseline(&path)

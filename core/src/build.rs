@@ -8,6 +8,7 @@ use crate::geometry::{FluidSeed, place_fluid, place_walls, wall_distance};
 use crate::grid::CellGrid;
 use crate::pairs::PairList;
 use crate::particles::{FluidParticles, WallParticles};
+use crate::phase_times::PhaseTimes;
 use crate::physics::implicit_viscosity::{self, SolveStats};
 use crate::physics::shifting::{MAX_SHIFT, Shift};
 use crate::physics::strain_rate::{BinghamParams, FrictionParams};
@@ -363,6 +364,7 @@ pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>,
         viscous_stats: SolveStats::default(),
         bodies,
         exclusions,
+        phase_times: PhaseTimes::default(),
     };
     let plan = sim.plan.clone().with_free_surface(scene, || {
         sim.fluid_grid.rebuild(&sim.fluid.pos);

@@ -19,6 +19,7 @@ pub mod kernel;
 pub mod motion;
 pub mod pairs;
 pub mod particles;
+pub mod phase_times;
 pub mod physics;
 pub mod plan;
 pub mod real;

@@ -23,6 +23,7 @@ use crate::health::{self, Fault, HealthError, HealthInput};
 use crate::kernel::Kernel;
 use crate::pairs::PairList;
 use crate::particles::{FluidParticles, WallParticles};
+use crate::phase_times::{Phase, PhaseTimes};
 use crate::physics::body_force::{self, BodyForceConsts};
 use crate::physics::continuity::{self, ContinuityConsts};
 use crate::physics::implicit_viscosity::{self, SolveStats};
@@ -37,6 +38,7 @@ use crate::timestep::{DtCandidates, DtLimit, DtStats};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 use std::marker::PhantomData;
+use std::time::Instant;
 
 /// Resolved numerical parameters in the simulation's precision.
 #[derive(Clone, Debug)]
@@ -132,6 +134,8 @@ pub struct Simulation<T: Real, const D: usize> {
     pub bodies: Vec<Body>,
     /// The particles excluded so far (left the domain or the density band).
     pub exclusions: Exclusions,
+    /// Wall time per phase of the steps this process took (`phase_times`).
+    pub phase_times: PhaseTimes,
 }
 
 impl<T: Real, const D: usize> Simulation<T, D> {
@@ -435,6 +439,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         }
         let dt = T::of(dt_f);
         let half = T::of(0.5 * dt_f);
+        let mut clock = Instant::now();
 
         // Kick and drift.
         if self.fluid.pos_hi.is_some() {
@@ -468,6 +473,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     grid.wrap(x);
                 });
         }
+        clock = self.phase_times.lap(Phase::Integrate, clock);
         // With a skin the fluid is reordered when its candidates are gathered again (`skin`).
         let reorder = match &self.skin {
             Some(v) => self.params.reorder_every > 0 && !v.holds(&self.fluid.pos, &self.walls.pos),
@@ -483,6 +489,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             self.forget_candidates();
         }
         self.fluid_grid.rebuild(&self.fluid.pos);
+        clock = self.phase_times.lap(Phase::Neighbours, clock);
         let t_new = self.time + dt_f;
         if !self.bodies.is_empty() {
             for b in &mut self.bodies {
@@ -490,18 +497,23 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 b.drift(dt_f, t_new);
             }
             self.place_body_particles();
+            clock = self.phase_times.lap(Phase::Bodies, clock);
         }
         self.with_kernel(|s, k| k.find_pairs(s));
+        clock = self.phase_times.lap(Phase::Neighbours, clock);
 
         // Density, pressure, walls, accelerations.
         self.continuity();
         self.advance_density(dt);
+        clock = self.phase_times.lap(Phase::Continuity, clock);
         self.forces();
+        clock = self.phase_times.lap(Phase::Forces, clock);
         if !self.bodies.is_empty() {
             self.with_kernel(|s, k| k.body_forces(s, t_new));
             for b in &mut self.bodies {
                 b.kick(0.5 * dt_f, t_new);
             }
+            clock = self.phase_times.lap(Phase::Bodies, clock);
         }
 
         // Second kick.
@@ -512,17 +524,24 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 .with_min_len(1024)
                 .for_each(|(v, a)| *v += a * half);
         }
+        clock = self.phase_times.lap(Phase::Integrate, clock);
         if self.plan.implicit_viscosity {
             self.implicit_viscosity(dt_f);
             if !self.bodies.is_empty() {
                 self.with_kernel(|s, k| k.implicit_body_reaction(s, dt_f));
             }
+            clock = self.phase_times.lap(Phase::Viscosity, clock);
         }
         self.time += dt_f;
         self.steps += 1;
         self.dt_stats.record(dt_f, limit);
-        let (vmax2, amax2) = self.health(dt_f, limit)?;
-        self.next_dt = self.limits_from(vmax2, amax2).choose();
+        // A step that stops the run still counts its health check.
+        let health = self.health(dt_f, limit);
+        if let Ok((vmax2, amax2)) = health {
+            self.next_dt = self.limits_from(vmax2, amax2).choose();
+        }
+        self.phase_times.lap(Phase::Health, clock);
+        health?;
         Ok(dt_f)
     }
 

@@ -3,6 +3,7 @@
 //! atomically at the end of a run and when it stops on a fault.
 
 use crate::exclusion::ExclusionReport;
+use crate::phase_times::PhaseReport;
 use crate::physics::implicit_viscosity::SolveStats;
 use crate::plan::ModelPlan;
 use crate::real::Real;
@@ -78,6 +79,9 @@ pub struct RunReport {
     pub excluded: ExclusionReport,
     /// Checkpoints written, their cost, and where the run was resumed.
     pub checkpoints: CheckpointReport,
+    /// Wall seconds per phase of the steps this process took (`phase_times`; a resumed run
+    /// counts from its restart).
+    pub step_phases: PhaseReport,
     /// The scene's laboratory record, when it names one.
     pub reference: Option<crate::scene::Reference>,
     /// "completed" or the failure message.
@@ -157,6 +161,7 @@ pub fn report<T: Real, const D: usize>(
         snapshots,
         excluded: sim.exclusions.report(&sim.params.material_names),
         checkpoints: CheckpointReport::default(),
+        step_phases: sim.phase_times.report(),
         reference: None,
         status,
     }

@@ -82,6 +82,33 @@ fn readback<T: Real>(dir: &Path) {
         json["dt"]["governing"].is_string(),
         "run.json lacks dt.governing"
     );
+    // The steps' phases account for the steps' wall time, which lies within the run's.
+    let phases = &json["step_phases"];
+    let steps_s = phases["steps_s"]
+        .as_f64()
+        .expect("run.json lacks step_phases.steps_s");
+    let sum: f64 = [
+        "integrate_s",
+        "neighbours_s",
+        "bodies_s",
+        "continuity_s",
+        "forces_s",
+        "viscosity_s",
+        "health_s",
+    ]
+    .iter()
+    .map(|k| phases[k].as_f64().expect("a phase's seconds"))
+    .sum();
+    assert!(
+        (sum - steps_s).abs() <= 1e-9 * steps_s,
+        "{sum} vs {steps_s}"
+    );
+    let wall = json["wall_seconds"].as_f64().expect("wall seconds");
+    assert!(
+        steps_s > 0.0 && steps_s <= wall,
+        "steps {steps_s} s of {wall} s"
+    );
+    assert!(phases["forces_s"].as_f64() > Some(0.0));
     let out = Command::new("python3")
         .arg("-c")
         .arg(READER)
