@@ -138,12 +138,11 @@ impl<T: Real, const D: usize> Chunk<T, D> {
                     // x - (x_b + shift): the image of b next to x.
                     let r = x - others[b as usize] - shift;
                     let r2 = r.norm_squared();
-                    slots[k] = Pair {
-                        r,
-                        dist: r2,
-                        f: T::zero(),
-                        other: b,
-                    };
+                    // `f` is set by `close_particle`: one store less per candidate.
+                    let slot = &mut slots[k];
+                    slot.r = r;
+                    slot.dist = r2;
+                    slot.other = b;
                     k += usize::from((r2 < support2) & (b != own));
                 }
                 kept += k;
@@ -153,21 +152,24 @@ impl<T: Real, const D: usize> Chunk<T, D> {
     }
 
     /// Ends the list of the particle whose candidates fill the first `kept` slots of
-    /// `scratch` (with |x_ab|^2 in `dist`): the kernel for the kept pairs only, in a loop
-    /// without the cut-off, then the pairs onto the chunk's list.
+    /// `scratch` (with |x_ab|^2 in `dist`; `f` is left to this): the kernel for the kept
+    /// pairs only, in a loop without the cut-off that also copies them onto the chunk's list.
     #[inline(always)]
     fn close_particle<K: Kernel<T>>(&mut self, kernel: &K, kept: usize) {
-        for p in &mut self.scratch[..kept] {
-            p.dist = p.dist.sqrt();
-            p.f = kernel.f(p.dist);
-        }
-        self.pairs.extend_from_slice(&self.scratch[..kept]);
+        self.pairs.extend(self.scratch[..kept].iter().map(|p| {
+            let dist = p.dist.sqrt();
+            Pair {
+                dist,
+                f: kernel.f(dist),
+                ..*p
+            }
+        }));
         self.start.push(self.pairs.len() as u32);
     }
 }
 
 /// Writes every candidate b of `cand` (its image x_b + shift(j) for the j-th) to the next
-/// free slot of `slots` with r = x - (x_b + shift) and |r|^2 in `dist`, keeping the slot only
+/// free slot of `slots` with r = x - (x_b + shift) and |r|^2 in `dist` (`f` untouched), keeping the slot only
 /// when the candidate lies strictly within `support2`: the branch-free compaction of
 /// [`Chunk::fill`]. Returns the number kept.
 #[inline(always)]
@@ -183,12 +185,10 @@ fn compact<T: Real, const D: usize>(
     for (j, &b) in cand.iter().enumerate() {
         let r = x - others[b as usize] - shift(j);
         let r2 = r.norm_squared();
-        slots[kept] = Pair {
-            r,
-            dist: r2,
-            f: T::zero(),
-            other: b,
-        };
+        let slot = &mut slots[kept];
+        slot.r = r;
+        slot.dist = r2;
+        slot.other = b;
         kept += usize::from(r2 < support2);
     }
     kept
