@@ -24,8 +24,10 @@ pub enum Phase {
     /// drho/dt (density diffusion and the shifting sums included), the density update and
     /// the equation of state.
     Continuity,
-    /// The wall states (dummy pressures), the strain rate and Bingham viscosities, and the
-    /// momentum pass.
+    /// The wall states: the dummy particles' pressures, densities and viscous velocities
+    /// (Adami et al. 2012), each from a walk of the fluid grid.
+    Walls,
+    /// The strain rate and Bingham viscosities, and the momentum pass.
     Forces,
     /// The implicit viscous solve and its reaction on the bodies.
     Viscosity,
@@ -34,11 +36,12 @@ pub enum Phase {
 }
 
 /// Every phase, in the step's order.
-pub const PHASES: [Phase; 7] = [
+pub const PHASES: [Phase; 8] = [
     Phase::Integrate,
     Phase::Neighbours,
     Phase::Bodies,
     Phase::Continuity,
+    Phase::Walls,
     Phase::Forces,
     Phase::Viscosity,
     Phase::Health,
@@ -52,6 +55,7 @@ impl Phase {
             Phase::Neighbours => "neighbours",
             Phase::Bodies => "bodies",
             Phase::Continuity => "continuity",
+            Phase::Walls => "walls",
             Phase::Forces => "forces",
             Phase::Viscosity => "viscosity",
             Phase::Health => "health",
@@ -92,6 +96,7 @@ impl PhaseTimes {
             neighbours_s: self.seconds(Phase::Neighbours),
             bodies_s: self.seconds(Phase::Bodies),
             continuity_s: self.seconds(Phase::Continuity),
+            walls_s: self.seconds(Phase::Walls),
             forces_s: self.seconds(Phase::Forces),
             viscosity_s: self.seconds(Phase::Viscosity),
             health_s: self.seconds(Phase::Health),
@@ -111,6 +116,8 @@ pub struct PhaseReport {
     pub bodies_s: f64,
     /// [`Phase::Continuity`] (s).
     pub continuity_s: f64,
+    /// [`Phase::Walls`] (s).
+    pub walls_s: f64,
     /// [`Phase::Forces`] (s).
     pub forces_s: f64,
     /// [`Phase::Viscosity`] (s).
@@ -129,6 +136,7 @@ impl PhaseReport {
             (Phase::Neighbours.name(), self.neighbours_s),
             (Phase::Bodies.name(), self.bodies_s),
             (Phase::Continuity.name(), self.continuity_s),
+            (Phase::Walls.name(), self.walls_s),
             (Phase::Forces.name(), self.forces_s),
             (Phase::Viscosity.name(), self.viscosity_s),
             (Phase::Health.name(), self.health_s),

@@ -255,9 +255,19 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     /// Wall states (dummy walls), effective viscosities (Bingham) and accelerations for the
     /// current positions, densities and velocities: the second half of every step.
     fn forces(&mut self) {
+        self.wall_states();
+        self.accelerations();
+    }
+
+    /// The dummy walls' pressures, densities and viscous velocities (Adami et al. 2012).
+    fn wall_states(&mut self) {
         if self.plan.dummy_walls() {
             self.with_kernel(|s, k| k.walls(s));
         }
+    }
+
+    /// Effective viscosities (Bingham) and accelerations, the wall states set.
+    fn accelerations(&mut self) {
         if self.plan.bingham {
             self.strain_rate();
         }
@@ -506,7 +516,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         self.continuity();
         self.advance_density(dt);
         clock = self.phase_times.lap(Phase::Continuity, clock);
-        self.forces();
+        self.wall_states();
+        clock = self.phase_times.lap(Phase::Walls, clock);
+        self.accelerations();
         clock = self.phase_times.lap(Phase::Forces, clock);
         if !self.bodies.is_empty() {
             self.with_kernel(|s, k| k.body_forces(s, t_new));

@@ -92,6 +92,7 @@ fn readback<T: Real>(dir: &Path) {
         "neighbours_s",
         "bodies_s",
         "continuity_s",
+        "walls_s",
         "forces_s",
         "viscosity_s",
         "health_s",
