@@ -169,9 +169,9 @@ impl<T: Real, const D: usize> Chunk<T, D> {
 }
 
 /// Writes every candidate b of `cand` (its image x_b + shift(j) for the j-th) to the next
-/// free slot of `slots` with r = x - (x_b + shift) and |r|^2 in `dist` (`f` untouched), keeping the slot only
-/// when the candidate lies strictly within `support2`: the branch-free compaction of
-/// [`Chunk::fill`]. Returns the number kept.
+/// free slot of `slots` with r = x - (x_b + shift) and |r|^2 in `dist` (`f` untouched),
+/// keeping the slot only when the candidate lies strictly within `support2`: the branch-free
+/// compaction of [`Chunk::fill`]. Returns the number kept.
 #[inline(always)]
 fn compact<T: Real, const D: usize>(
     slots: &mut [Pair<T, D>],
