@@ -31,9 +31,9 @@
 //! | 0.005 m | f64 | 0.54 (0.78x) | 0.554 (+2.7%) | 0.23 (0.33x) | 0.366 (-32.2%) | 0.050 / 0.035 | 0.33 (1.41x) | 0.225 (+19%) |
 //! | 0.005 m | f32 | 0.55 (0.79x) | 0.557 (+3.1%) | 0.24 (0.35x) | 0.369 (-31.8%) | 0.043 / 0.030 | 0.50 (2.11x) | 0.227 (+19%) |
 //!
-//! At 0.005 m (H/120, 32,208 particles, 31,000 steps to T* = 6.3) f64 and f32, whose sums
-//! round differently, agree on the first peak at 0.12 m to 0.007 rho g H, where at 0.01 m
-//! they differed by 0.19. Both are inside the 25% bound, and the mean there stays within
+//! At 0.005 m (H/120, 32,208 particles, run to the scenario's T* = 7.3) f64 and f32, whose
+//! sums round differently, agree on the first peak at 0.12 m to 0.007 rho g H, where at
+//! 0.01 m they differed by 0.19. Both are inside the 25% bound, and the mean there stays within
 //! 3.1% of the record. The other figures hardly move from 0.01 m: the mean at 0.16 m a third
 //! low, the P2 mean 19% high. P2's largest value in f32 comes at T* = 6.1, near the window's
 //! end (f64: 0.33 at T* = 5.9).
