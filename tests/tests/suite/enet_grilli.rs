@@ -12,13 +12,16 @@
 //! with a centred 5-point (10 ms) moving average.
 //!
 //! The default suite runs the start of the d120 case (0.25 s, the scenario's spacing 0.03 m)
-//! with the measured law in f64 and f32: the run stays healthy, the slide follows the law, the
-//! water over it falls and the other gauges are still. The whole 2 s comparisons are ignored
-//! tests (20 min to 2 h each on two cores). The d120 law runs at 0.03 m (f64 and f32) must
-//! stay within bounds set from the fine 0.02 m run (`D120_COARSE`), and the fine run within
-//! its own figures. The free run and d189 do not yet meet the agreement asked of a validated
-//! case (Pearson >= 0.8 and NRMSE <= 0.25 at every gauge with a record); their reasons give
-//! the gaps measured with the slide's keel.
+//! with the measured law in f64: the run stays healthy, the slide follows the law, the water
+//! over it falls and the other gauges are still. Its f32 twin (the same band; 276 s, an eighth
+//! of the suite's summed test time) is ignored to keep CI within its 30-minute budget; f32 on
+//! the Enet & Grilli scene stays in the default suite through
+//! `bundled::enet_grilli_d189_runs_to_its_end_coarse_f32`. The whole 2 s comparisons are
+//! ignored tests (20 min to 2 h each on two cores). The d120 law runs at 0.03 m (f64 and f32)
+//! must stay within bounds set from the fine 0.02 m run (`D120_COARSE`), and the fine run
+//! within its own figures. The free run and d189 do not yet meet the agreement asked of a
+//! validated case (Pearson >= 0.8 and NRMSE <= 0.25 at every gauge with a record); their
+//! reasons give the gaps measured with the slide's keel.
 //! Each comparison also prints the simulated series' lead on the record (negative: it lags)
 //! and the Pearson and NRMSE with that lead taken out (`compare_wave`). The d120 law runs lag
 //! by 0.06 to 0.13 s, the d189 law run by 0.07 to 0.14 s and the d120 free run by 0.05 to
@@ -206,6 +209,7 @@ fn d120_law_start_f64() {
 }
 
 #[test]
+#[ignore = "the f32 twin of the start (about 4.5 min on one core), out of the default suite for CI's time budget; it passed with the same band at cab4de0"]
 fn d120_law_start_f32() {
     start::<f32>(None);
 }
