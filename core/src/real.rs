@@ -11,6 +11,10 @@ pub trait Real: RealField + Copy + Default + std::fmt::Debug + std::fmt::Display
     /// Short name used in reports (`"f32"` or `"f64"`).
     const NAME: &'static str;
 
+    /// Unit roundoff u = eps / 2: storing a value in this precision changes it by at most
+    /// u |x| (round to nearest; Higham 2002, section 2.1).
+    const UNIT_ROUNDOFF: f64;
+
     /// Converts an `f64` (scene value, literal) to this precision (round to nearest).
     fn of(x: f64) -> Self;
 
@@ -30,6 +34,7 @@ pub trait Real: RealField + Copy + Default + std::fmt::Debug + std::fmt::Display
 
 impl Real for f32 {
     const NAME: &'static str = "f32";
+    const UNIT_ROUNDOFF: f64 = f32::EPSILON as f64 / 2.0;
     #[inline(always)]
     fn of(x: f64) -> Self {
         x as f32
@@ -46,6 +51,7 @@ impl Real for f32 {
 
 impl Real for f64 {
     const NAME: &'static str = "f64";
+    const UNIT_ROUNDOFF: f64 = f64::EPSILON / 2.0;
     #[inline(always)]
     fn of(x: f64) -> Self {
         x

@@ -36,7 +36,11 @@ const ROWS_PER_TASK: usize = 1024;
 
 /// Relative tolerance of each solve: the residual norm against the norm of the whole
 /// right-hand side (all components), so that a component that is nearly zero everywhere is not
-/// solved to noise.
+/// solved to noise. It is raised to the residual that storing the answer in the solver's
+/// precision can cause, u || |A| |v*| || (u the unit roundoff, `Real::UNIT_ROUNDOFF`): below
+/// that, CG iterations are undone by the rounding. In f64 that floor lies far below 1e-9; in
+/// f32 it binds, and a stiff soil (eta_max = 1e5 Pa s) needed 2.2 to 2.6 times the f64
+/// iterations without it.
 pub const TOLERANCE: f64 = 1e-9;
 
 /// Most CG iterations per solve.
@@ -67,6 +71,9 @@ struct System {
     matrix: SparseRowMat<u32, f64>,
     inv_diag: Col<f64>,
     rhs: Mat<f64>,
+    /// Per component j, || |A| |v*_j| ||_2: over u, the most residual that rounding each
+    /// velocity by u |v| can cause.
+    rounding: Vec<f64>,
 }
 
 /// Applies a CSR matrix row by row in parallel (each row is a fixed-order sum).
@@ -145,6 +152,7 @@ fn assemble<T: Real, const D: usize, const MODE: u8>(
         vals: Vec<f64>,
         diag: Vec<f64>,
         rhs: Vec<[f64; D]>,
+        abs_rows: Vec<[f64; D]>,
     }
     let starts: Vec<usize> = (0..n).step_by(ROWS_PER_TASK).collect();
     let chunks: Vec<Chunk<D>> = starts
@@ -157,6 +165,7 @@ fn assemble<T: Real, const D: usize, const MODE: u8>(
                 vals: Vec::new(),
                 diag: Vec::with_capacity(end - start),
                 rhs: Vec::with_capacity(end - start),
+                abs_rows: Vec::with_capacity(end - start),
             };
             for a in start..end {
                 let m_a = fluid.mass[a].to_f64();
@@ -166,6 +175,7 @@ fn assemble<T: Real, const D: usize, const MODE: u8>(
                 let before = c.cols.len();
                 let mut diag = m_a;
                 let mut rhs = [0.0; D];
+                let mut abs_row = [0.0; D];
                 for (r, v) in rhs.iter_mut().zip(fluid.vel[a].iter()) {
                     *r = m_a * v.to_f64();
                 }
@@ -177,6 +187,9 @@ fn assemble<T: Real, const D: usize, const MODE: u8>(
                     c.cols.push(b as u32);
                     c.vals.push(-k);
                     diag += k;
+                    for (s, v) in abs_row.iter_mut().zip(fluid.vel[b].iter()) {
+                        *s += k.abs() * v.to_f64().abs();
+                    }
                 }
                 for p in contact.pairs.of(a) {
                     let (w, f, r2) = (p.b(), p.f, p.r2());
@@ -199,6 +212,10 @@ fn assemble<T: Real, const D: usize, const MODE: u8>(
                 c.counts.push((c.cols.len() - before) as u32);
                 c.diag.push(diag);
                 c.rhs.push(rhs);
+                for (s, v) in abs_row.iter_mut().zip(fluid.vel[a].iter()) {
+                    *s += diag.abs() * v.to_f64().abs();
+                }
+                c.abs_rows.push(abs_row);
             }
             c
         })
@@ -213,14 +230,18 @@ fn assemble<T: Real, const D: usize, const MODE: u8>(
     let mut vals = Vec::with_capacity(nnz);
     let mut inv_diag = Col::<f64>::zeros(n);
     let mut rhs = Mat::<f64>::zeros(n, D);
+    let mut rounding = vec![0.0; D];
     row_ptr.push(0);
     let mut row = 0;
     for c in chunks {
-        for ((&count, &d), r) in c.counts.iter().zip(&c.diag).zip(&c.rhs) {
+        for (((&count, &d), r), a) in c.counts.iter().zip(&c.diag).zip(&c.rhs).zip(&c.abs_rows) {
             row_ptr.push(row_ptr[row] + count);
             inv_diag[row] = 1.0 / d;
             for (j, v) in r.iter().enumerate() {
                 rhs[(row, j)] = *v;
+            }
+            for (s, v) in rounding.iter_mut().zip(a) {
+                *s += v * v;
             }
             row += 1;
         }
@@ -232,6 +253,7 @@ fn assemble<T: Real, const D: usize, const MODE: u8>(
         matrix: SparseRowMat::new(symbolic, vals),
         inv_diag,
         rhs,
+        rounding: rounding.into_iter().map(f64::sqrt).collect(),
     })
 }
 
@@ -288,6 +310,10 @@ pub fn solve<T: Real, const D: usize, const MODE: u8>(
         for (i, v) in fluid.vel.iter().enumerate() {
             x[(i, 0)] = v[j].to_f64();
         }
+        let params = CgParams {
+            abs_tolerance: params.abs_tolerance.max(T::UNIT_ROUNDOFF * sys.rounding[j]),
+            ..params
+        };
         let b = sys.rhs.as_ref().subcols(j, 1);
         let stack = MemStack::new(&mut mem);
         let result =
