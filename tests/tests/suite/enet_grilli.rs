@@ -209,7 +209,7 @@ fn d120_law_start_f64() {
 }
 
 #[test]
-#[ignore = "the f32 twin of the start (about 4.5 min on one core), out of the default suite for CI's time budget; it passed with the same band at cab4de0"]
+#[ignore = "the f32 twin of the start (276 s in the suite at cab4de0), out of the default suite for CI's time budget; it passed there with the same band"]
 fn d120_law_start_f32() {
     start::<f32>(None);
 }
