@@ -38,9 +38,11 @@ const ROWS_PER_TASK: usize = 1024;
 /// right-hand side (all components), so that a component that is nearly zero everywhere is not
 /// solved to noise. It is raised to the residual that storing the answer in the solver's
 /// precision can cause, u || |A| |v*| || (u the unit roundoff, `Real::UNIT_ROUNDOFF`): below
-/// that, CG iterations are undone by the rounding. In f64 that floor lies far below 1e-9; in
-/// f32 it binds, and a stiff soil (eta_max = 1e5 Pa s) needed 2.2 to 2.6 times the f64
-/// iterations without it.
+/// that, CG iterations are undone by the rounding. It is the worst case (every rounding
+/// error of one sign); a typical rounding leaves a few times less. In f64 that floor lies far
+/// below 1e-9; in f32 it binds: on a stiff soil (eta_max = 1e5 Pa s) f32 solves needed 2.2
+/// to 2.6 times the f64 iterations without it and 1.5 to 1.9 times with it, and stop at
+/// residuals of up to 1.6e-5 of the right-hand side.
 pub const TOLERANCE: f64 = 1e-9;
 
 /// Most CG iterations per solve.
