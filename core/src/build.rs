@@ -111,6 +111,13 @@ fn side_wall_top<const D: usize>(scene: &Scene, seeds: &[FluidSeed<D>]) -> Resul
 
 /// Builds a runnable simulation from a scene. See the module documentation.
 pub fn build<T: Real, const D: usize>(scene: &Scene) -> Result<Simulation<T, D>, BuildError> {
+    crate::instances::build(scene)
+}
+
+/// [`build`], in this type (see [`crate::instances`]).
+pub(crate) fn build_here<T: Real, const D: usize>(
+    scene: &Scene,
+) -> Result<Simulation<T, D>, BuildError> {
     if scene.dimension != D {
         return Err(BuildError::Dimension {
             scene: scene.dimension,

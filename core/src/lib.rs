@@ -14,6 +14,7 @@ pub mod gauges;
 pub mod geometry;
 pub mod grid;
 pub mod health;
+mod instances;
 pub mod io;
 pub mod kernel;
 pub mod motion;

@@ -6,8 +6,17 @@
 
 use nalgebra::RealField;
 
-/// Scalar type of a simulation: `f32` or `f64`.
-pub trait Real: RealField + Copy + Default + std::fmt::Debug + std::fmt::Display + 'static {
+/// Keeps `Real` to the two types the solver is compiled for (`crate::instances`).
+mod sealed {
+    pub trait Sealed {}
+    impl Sealed for f32 {}
+    impl Sealed for f64 {}
+}
+
+/// Scalar type of a simulation: `f32` or `f64` (sealed: no other type can implement it).
+pub trait Real:
+    sealed::Sealed + RealField + Copy + Default + std::fmt::Debug + std::fmt::Display + 'static
+{
     /// Short name used in reports (`"f32"` or `"f64"`).
     const NAME: &'static str;
 

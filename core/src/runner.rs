@@ -179,6 +179,15 @@ pub fn run<T: Real, const D: usize>(
     opts: &RunOptions,
     progress: &mut (dyn FnMut(&Progress) + Send),
 ) -> Result<RunReport, RunError> {
+    crate::instances::run(sim, opts, progress)
+}
+
+/// [`run`], in this type (see [`crate::instances`]).
+pub(crate) fn run_here<T: Real, const D: usize>(
+    sim: &mut Simulation<T, D>,
+    opts: &RunOptions,
+    progress: &mut (dyn FnMut(&Progress) + Send),
+) -> Result<RunReport, RunError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.threads.max(1))
         .build()

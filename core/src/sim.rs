@@ -277,6 +277,11 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     /// Computes accelerations (and wall states) for the current state; called once by the
     /// builder so the first kick has a^0, and usable after external changes to the state.
     pub fn prime(&mut self) {
+        crate::instances::prime(self)
+    }
+
+    /// [`Simulation::prime`], in this type (see [`crate::instances`]).
+    pub(crate) fn prime_here(&mut self) {
         self.forget_candidates();
         self.fluid_grid.rebuild(&self.fluid.pos);
         self.with_kernel(|s, k| k.find_pairs(s));
@@ -438,6 +443,11 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     /// Advances one step, at most to `t_end`. Returns the dt taken, or the health error of the
     /// resulting state (the state is then left as it is, for inspection).
     pub fn step(&mut self, t_end: f64) -> Result<f64, Box<HealthError>> {
+        crate::instances::step(self, t_end)
+    }
+
+    /// [`Simulation::step`], in this type (see [`crate::instances`]).
+    pub(crate) fn step_here(&mut self, t_end: f64) -> Result<f64, Box<HealthError>> {
         let (mut dt_f, mut limit) = self.next_dt;
         if self.time + dt_f >= t_end {
             dt_f = (t_end - self.time).max(0.0);
