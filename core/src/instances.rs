@@ -11,8 +11,9 @@
 //! the same code runs, so the results are the same to the bit.
 //!
 //! The core's own unit tests are compiled without these instances (`cfg(test)`): there the
-//! generic functions call the solver directly, so that test build compiles only the types and
-//! passes its tests use. Every other crate goes through the instances.
+//! generic functions call the solver directly, so that test build compiles only what its tests
+//! use. Tests that build or step a simulation belong in the suite (`tests/tests/suite/`),
+//! which links to the instances; otherwise the core's test build compiles the solver again.
 
 use crate::build::BuildError;
 use crate::health::HealthError;

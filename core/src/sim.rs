@@ -177,6 +177,19 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         }
     }
 
+    /// The pair lists the last step's passes read: every fluid particle's fluid neighbours and
+    /// its wall neighbours (`pairs`), refreshed from the Verlet candidates when there is a skin.
+    pub fn pair_lists(&self) -> (&PairList<T, D>, &PairList<T, D>) {
+        (&self.inner_pairs, &self.contact_pairs)
+    }
+
+    /// The pair lists that a walk of the cell grids finds at the current positions, as
+    /// [`Simulation::pair_lists`] holds them: what the Verlet refresh must reproduce (a check;
+    /// it walks the grids as sorted at the last step).
+    pub fn walked_pair_lists(&self) -> (PairList<T, D>, PairList<T, D>) {
+        self.params.resolution.with_kernel(Walk(self))
+    }
+
     /// Bytes held by the pair lists (they grow and shrink with the number of pairs; about
     /// 40 bytes a pair in 2D f64, 20 in 2D f32, 48 and 24 in 3D), their Verlet candidates
     /// (5 bytes each) and the skin's grids and positions.
@@ -941,5 +954,25 @@ fn wall_view<T: Real, const D: usize>(w: &WallParticles<T, D>) -> WallView<'_, T
         rho: &w.rho,
         vel_visc: &w.vel_visc,
         normal: &w.normal,
+    }
+}
+
+/// The pair lists of a grid walk at a simulation's positions ([`Simulation::walked_pair_lists`]).
+struct Walk<'a, T: Real, const D: usize>(&'a Simulation<T, D>);
+
+impl<T: Real, const D: usize> KernelVisitor<T> for Walk<'_, T, D> {
+    type Output = (PairList<T, D>, PairList<T, D>);
+    fn visit<K: Kernel<T>>(self, kernel: K) -> Self::Output {
+        let s = self.0;
+        let (mut inner, mut contact) = (PairList::default(), PairList::default());
+        inner.build_two(
+            &mut contact,
+            &kernel,
+            &s.fluid.pos,
+            &s.fluid_grid,
+            &s.wall_grid,
+            &s.walls.pos,
+        );
+        (inner, contact)
     }
 }

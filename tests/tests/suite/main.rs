@@ -1,6 +1,8 @@
 //! slidewave's end-to-end and validation tests, one module per case. They are one test binary
-//! because each binary compiles the whole generic solver (f32 and f64, 2D and 3D) again, and
-//! one binary lets the test runner keep both cores busy to the end.
+//! so that the test runner keeps both cores busy to the end. Tests that need a simulation live
+//! here rather than in the core's unit tests: the core's test build compiles the generic solver
+//! again for every type its tests use, where this binary links to the core's compiled
+//! instances (`core/src/instances.rs`).
 //!
 //! Run one module with `cargo test --release -p slidewave-tests --test suite MODULE::`, the long
 //! runs with `-- --ignored`.
@@ -12,6 +14,7 @@ mod buchner;
 mod bundled;
 mod checkpoint;
 mod dam_break;
+mod domain_walls;
 mod enet_grilli;
 mod excluded;
 mod granular;
@@ -31,4 +34,5 @@ mod scenarios;
 mod slide_law;
 mod threads;
 mod towed_drag;
+mod verlet_lists;
 mod vtk_readback;
