@@ -324,7 +324,7 @@ pub(crate) fn build_here<T: Real, const D: usize>(
         shift_coef_h: T::of(n.shifting_coef * h),
         max_shift: T::of(MAX_SHIFT * dp),
     };
-    let plan = ModelPlan::for_scene(
+    let mut plan = ModelPlan::for_scene(
         scene,
         StepLimits {
             viscous: if nu_max > 0.0 {
@@ -335,6 +335,7 @@ pub(crate) fn build_here<T: Real, const D: usize>(
             acoustic: n.cfl * h / c0,
         },
     );
+    plan.body_spacings = bodies.iter().map(|b| b.thickness(dp) / dp).collect();
     if plan.implicit_viscosity {
         let entries = implicit_viscosity::entries_estimate(
             fluid.len() as u64,

@@ -45,7 +45,23 @@ pub struct ModelPlan {
     /// Rigid bodies and their motions ("name: sliding"), empty when the scene has none: only
     /// then do body particles move and the body-force pass run.
     pub bodies: Vec<String>,
+    /// Whether each body of `bodies` is moved by the fluid's force (sliding or free), not by a
+    /// prescribed law.
+    pub body_driven: Vec<bool>,
+    /// Each body's thickness in spacings (`Body::thickness` / dp), in the order of `bodies`:
+    /// set by the builder once the bodies are placed (empty before).
+    pub body_spacings: Vec<f64>,
 }
+
+/// A body moved by the fluid and thinner than this many spacings gets a note in the plan: it
+/// takes too much drag. Measured on the Enet & Grilli cross-section towed at 0.85 m/s through
+/// 0.4 m of water (the suite's `towed_drag`): 53.4, 41.8 and 37.0 N/m at 0.02, 0.01 and
+/// 0.005 m, where [`crate::bodies::Body::thickness`] reads it as 4.0, 8.0 and 16.0 spacings
+/// thick; that is 1.57, 1.23 and 1.09 times the 34 N/m that a Richardson extrapolation of the
+/// three gives for a fine spacing. So the excess is a fifth at 8 spacings and grows fast
+/// below. The free Enet & Grilli slide at 0.03 m (read as 3.5 spacings thick) stops
+/// accelerating at half the laboratory's terminal speed.
+pub const THIN_BODY_SPACINGS: f64 = 8.0;
 
 /// The time-step limits an `auto` viscous solver is decided from (s).
 #[derive(Clone, Copy, Debug)]
@@ -98,6 +114,12 @@ impl ModelPlan {
                     format!("{}: {m}", b.name)
                 })
                 .collect(),
+            body_driven: scene
+                .bodies
+                .iter()
+                .map(|b| !matches!(b.motion, BodyMotion::Prescribed { .. }))
+                .collect(),
+            body_spacings: Vec::new(),
         }
     }
 
@@ -244,7 +266,15 @@ impl fmt::Display for ModelPlan {
             if self.bodies.is_empty() {
                 "none".to_string()
             } else {
-                self.bodies.join("; ")
+                self.bodies
+                    .iter()
+                    .enumerate()
+                    .map(|(k, b)| match self.body_spacings.get(k) {
+                        Some(n) => format!("{b}, {n:.1} spacings thick"),
+                        None => b.clone(),
+                    })
+                    .collect::<Vec<_>>()
+                    .join("; ")
             }
         )?;
         let per: Vec<String> = self
@@ -262,6 +292,22 @@ impl fmt::Display for ModelPlan {
             } else {
                 per.join(", ")
             }
-        )
+        )?;
+        let thin: Vec<String> = self
+            .bodies
+            .iter()
+            .zip(&self.body_spacings)
+            .zip(&self.body_driven)
+            .filter(|((_, n), driven)| **driven && **n < THIN_BODY_SPACINGS)
+            .map(|((b, n), _)| format!("{} is {n:.1}", b.split(':').next().unwrap_or(b)))
+            .collect();
+        if !thin.is_empty() {
+            write!(
+                f,
+                "\nnote: {} spacings thick (under {THIN_BODY_SPACINGS}): a body moved by the fluid this thin takes too much drag and moves too slowly (one towed 4, 8 and 16 spacings thick took 1.57, 1.23 and 1.09 times the drag extrapolated to a fine spacing); refine the spacing, or prescribe its motion by a law",
+                thin.join(", ")
+            )?;
+        }
+        Ok(())
     }
 }

@@ -163,6 +163,33 @@ impl Body {
         self.local.is_empty()
     }
 
+    /// The body's thickness as its particles give it (m): the extent of its shell particles
+    /// along its thinnest principal axis, plus the spacing `dp` that each particle stands for.
+    /// The axis is the eigenvector with the least eigenvalue of the central second-moment
+    /// tensor S = tr(I)/2 1 - I (the inertia I = tr(S) 1 - S), within the plane for a 2D body.
+    /// The keel is left out. On the lattice this is the thickness to within a spacing: a box
+    /// 5 spacings thick reads 5 dp exactly, a slab at an angle to the lattice 1 dp more or less.
+    pub fn thickness(&self, dp: f64) -> f64 {
+        let s = Matrix3::identity() * (0.5 * self.inertia.trace()) - self.inertia;
+        let axis = if self.planar {
+            let plane = nalgebra::Matrix2::new(s[(0, 0)], s[(0, 1)], s[(1, 0)], s[(1, 1)]);
+            let e = plane.symmetric_eigen();
+            let k = e.eigenvalues.imin();
+            Vector3::new(e.eigenvectors[(0, k)], e.eigenvectors[(1, k)], 0.0)
+        } else {
+            let e = s.symmetric_eigen();
+            e.eigenvectors.column(e.eigenvalues.imin()).into_owned()
+        };
+        let shell = &self.local[..self.len() - self.keel];
+        let (lo, hi) = shell
+            .iter()
+            .map(|x| x.dot(&axis))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), d| {
+                (lo.min(d), hi.max(d))
+            });
+        if shell.is_empty() { 0.0 } else { hi - lo + dp }
+    }
+
     /// A sliding body that reached its stop.
     pub fn stopped(&self) -> bool {
         self.motion.stopped()

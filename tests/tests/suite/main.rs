@@ -9,6 +9,7 @@
 
 mod arrest;
 mod bingham;
+mod body_thickness;
 mod body_viscous;
 mod buchner;
 mod bundled;
