@@ -73,6 +73,10 @@
 //! (mound) and 21% (ellipse) less. The laboratory's law implies a drag coefficient of about
 //! 0.17 on the 3D slide's frontal area (13.7 N at 1.70 m/s over 0.68 m x 0.082 m).
 //!
+//! Where it is: in the held mound's mean flow ([`the_drag_is_a_separated_wake`]) the water
+//! behind the body, at its height, moves at half of U and its pressure stays 0.7 of
+//! 0.5 rho U^2 below that ahead of it: a separated wake.
+//!
 //! The still water's pressure, which exerts no horizontal force on a closed body in the
 //! continuum, takes a share of the SPH drag ([`ambient_drag`], sampled every 0.01 s): 10.1 of
 //! the mound's 54.2 N/m under 0.4 m of water and 25.2 of its 53.7 N/m under 1.4 m; 9.1 and
@@ -719,4 +723,82 @@ fn towed_drag_against_spacing() {
         .map(|&dp| drag::<f64>(dp, mound, true, setup, "").body)
         .collect();
     assert!(d[2] < d[1] && d[1] < d[0], "{d:?}");
+}
+
+/// The mean over `window` (s) of the water's speed against the body's frame, in U, and of its
+/// pressure less the still water's rho g (level - z), in 0.5 rho U^2, over the fluid
+/// particles in each box ((x_lo, x_hi), (z_lo, z_hi)) m, sampled every 5 ms: the held
+/// mound's flow at 0.02 m.
+fn held_flow<T: Real>(boxes: &[[(f64, f64); 2]], window: [f64; 2]) -> Vec<(f64, f64)> {
+    let (water, dp) = (0.4, 0.02);
+    let mut sim = build::<T, 2>(&scene(dp, (Outline::Mound, 0.1, water), 4.0, Some(0.0), ""))
+        .expect("builds");
+    for v in sim.fluid.vel.iter_mut() {
+        v[0] = T::of(-U);
+    }
+    let q = 0.5 * 1000.0 * U * U;
+    let mut sums = vec![(0.0, 0.0, 0usize); boxes.len()];
+    let mut next = window[0];
+    while sim.time < window[1] - 1e-12 {
+        if let Err(e) = sim.step(window[1]) {
+            panic!("the run stopped: {e}");
+        }
+        if sim.time + 1e-12 < next {
+            continue;
+        }
+        next += 0.005;
+        for (a, x) in sim.fluid.pos.iter().enumerate() {
+            let (x, z) = (x[0].to_f64(), x[1].to_f64());
+            for (s, [(x0, x1), (z0, z1)]) in sums.iter_mut().zip(boxes) {
+                if x >= *x0 && x < *x1 && z >= *z0 && z < *z1 {
+                    s.0 -= sim.fluid.vel[a][0].to_f64() / U;
+                    s.1 += (sim.fluid.pres[a].to_f64() - 1000.0 * 9.81 * (water - z)) / q;
+                    s.2 += 1;
+                }
+            }
+        }
+    }
+    sums.iter()
+        .map(|&(u, p, n)| (u / n.max(1) as f64, p / n.max(1) as f64))
+        .collect()
+}
+
+/// Where the drag is: the held mound (0.1 m above the bed, its top at 0.182 m, its ends at
+/// x = 0.8025 and 1.1975 m, the water arriving from +x at U) over 1.0-1.5 s, f64, 0.02 m.
+/// Measured (speed in U against the body, pressure less the still water's in 0.5 rho U^2):
+///
+/// | box (x; z, m) | where | speed | pressure |
+/// |---|---|---|---|
+/// | 1.25-1.40; 0.10-0.18 | ahead, at the body's height | 0.80 | +0.40 |
+/// | 0.90-1.10; 0.20-0.26 | over the top | 1.28 | -0.65 |
+/// | 0.90-1.10; 0.02-0.08 | in the gap under the base | 1.21 | -0.41 |
+/// | 0.70-0.80; 0.10-0.18 | behind, at the body's height | 0.49 | -0.30 |
+///
+/// The water over and under the body runs at 1.2-1.3 U, and behind it, at the body's
+/// height, a wake moves at half of U: the flow does not close behind the body, and the
+/// pressure does not recover there (-0.30 behind against +0.40 ahead, at the same height).
+/// That is a separated body's drag, which fits the mound, the ellipse and the plate taking
+/// alike.
+#[test]
+#[ignore = "for the note: the held mound's flow (about 20 s on two cores)"]
+fn the_drag_is_a_separated_wake() {
+    let boxes = [
+        [(1.25, 1.40), (0.10, 0.18)],
+        [(0.90, 1.10), (0.20, 0.26)],
+        [(0.90, 1.10), (0.02, 0.08)],
+        [(0.70, 0.80), (0.10, 0.18)],
+    ];
+    let m = held_flow::<f64>(&boxes, [1.0, 1.5]);
+    for (b, (u, p)) in boxes.iter().zip(&m) {
+        eprintln!(
+            "| {:.2}-{:.2}; {:.2}-{:.2} | {u:.2} | {p:+.2} |",
+            b[0].0, b[0].1, b[1].0, b[1].1
+        );
+    }
+    let [ahead, over, under, behind] = [m[0], m[1], m[2], m[3]];
+    // Over and under the body the water is faster than the stream; behind it, slower than
+    // ahead of it, with a lower pressure at the same height.
+    assert!(over.0 > 1.1 && under.0 > 1.1, "{m:?}");
+    assert!(behind.0 < 0.6 && behind.0 < ahead.0, "{m:?}");
+    assert!(behind.1 < ahead.1, "{m:?}");
 }
