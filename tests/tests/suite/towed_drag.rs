@@ -71,7 +71,9 @@
 //! plus about a kernel support. The lattice's staircase is a part of it: a shell whose
 //! layers follow the outline ([`fit_shell`], built here, not by the builder) takes 11%
 //! (mound) and 21% (ellipse) less. The laboratory's law implies a drag coefficient of about
-//! 0.17 on the 3D slide's frontal area (13.7 N at 1.70 m/s over 0.68 m x 0.082 m).
+//! 0.34 on the 3D slide's frontal area, if friction took no part: at its terminal 1.70 m/s
+//! the drag carries the half slide's weight less buoyancy along the slope, 13.7 N, over
+//! the half slide's 0.34 m x 0.082 m.
 //!
 //! Where it is: in the held mound's mean flow ([`the_drag_is_a_separated_wake`]) the water
 //! behind the body, at its height, moves at half of U and its pressure stays 0.7 of
