@@ -25,7 +25,8 @@
 //! Each comparison also prints the simulated series' lead on the record (negative: it lags)
 //! and the Pearson and NRMSE with that lead taken out (`compare_wave`). The d120 law runs lag
 //! by 0.06 to 0.13 s, the d189 law run by 0.07 to 0.14 s and the d120 free run by 0.05 to
-//! 0.09 s.
+//! 0.09 s at 0.03 m and by 0.00 to 0.04 s at 0.02 m, where its slide runs ahead of the
+//! laboratory's early on (`d120_free_fine_f64`).
 //!
 //! What the excess and the lag do not come from (issue 18, item 2; measured with the build of
 //! fd5e5ee, `slidewave run` on the d120 law scenario, f64, 0.03 m, compared by the
@@ -363,6 +364,52 @@ fn d120_free_coarse_f64() {
         (o.at_2s[0] / o.at_2s[1] - 1.0).abs() < 0.07,
         "{:?}",
         o.at_2s
+    );
+    agrees(&o);
+}
+
+/// The free d120 run at 0.02 m against the targets for a free slide: its displacement at 1 s
+/// and 2 s within 7% of the laboratory's (0.528 m and 1.880 m), its speed at 2 s within 10% of
+/// the law's (1.47 m/s), and the gauges' agreement.
+///
+/// Measured (f64, the whole tank, 263,642 particles, 11,316 steps, 6,000 s on two cores with
+/// other work beside it; `slidewave run` with `slides along bathymetry`, compared by the
+/// `enet_grilli_table` example, build of 02d7138):
+///
+/// | | 0.02 m | 0.03 m (the coarse free test's reason, an older build) | laboratory / law |
+/// |---|---|---|---|
+/// | displacement at 1 s | 0.553 m (+4.7%) | – | 0.528 m |
+/// | displacement at 2 s | 1.565 m (-16.8%) | 1.409 m (-25%) | 1.880 m |
+/// | speed at 2 s | 1.08 m/s (-27%) | 0.85 m/s, level from 0.9 s | 1.47 m/s (law) |
+///
+/// Its speed is 0.90, 1.03 and 1.08 m/s at 1.0, 1.4 and 2.0 s: it still gains, slowly,
+/// where the 0.03 m run levels off at 0.85 m/s. Its start is faster than the law's, which
+/// the laboratory's slide follows to 1% up to 1 s: 0.144 m/s at 0.1 s against the law's
+/// 0.112, and 32% ahead of the law's displacement at 0.2 s, 5.6% at 1 s. Gauges 1, 2 and 4
+/// (Pearson / NRMSE / lead): 0.961 / 0.284 / -0.010 s, 0.966 / 0.067 / -0.002 s, 0.940 /
+/// 0.135 / -0.038 s; gauge 1's trough -8.64 mm (lab -5.12). The gauges agree better than
+/// the law runs' (which lag by 0.06 to 0.13 s) with a slide that runs ahead of the
+/// laboratory's early on, so this is not a sign that the free slide moves right. No
+/// particle was excluded.
+#[test]
+#[ignore = "does not match yet (d120 free, 0.02 m: displacement 0.553 m at 1 s (lab 0.528), 1.565 m at 2 s (lab 1.880, -16.8%), speed 1.08 m/s at 2 s (law 1.47); gauge 1 NRMSE 0.284; 100 min on two cores)"]
+fn d120_free_fine_f64() {
+    let Some(o) = run_case::<f64>(120, true, Some(0.02), 2.0) else {
+        return;
+    };
+    let law = slidewave_core::motion::SlideLaw {
+        a0: 1.12,
+        u_t: 1.70,
+    };
+    let speed = (o.displacement_at(2.0) - o.displacement_at(1.98)) / 0.02;
+    println!("speed at 2 s {speed:.3} m/s (law {:.3})", law.velocity(2.0));
+    for at in [o.at_1s, o.at_2s] {
+        assert!((at[0] / at[1] - 1.0).abs() < 0.07, "{at:?}");
+    }
+    assert!(
+        (speed / law.velocity(2.0) - 1.0).abs() < 0.1,
+        "{speed} against {}",
+        law.velocity(2.0)
     );
     agrees(&o);
 }
