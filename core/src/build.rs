@@ -4,7 +4,7 @@
 use crate::bodies::Body;
 use crate::eos::{Tait, hydrostatic_density};
 use crate::exclusion::Exclusions;
-use crate::geometry::{FluidSeed, place_fluid, place_walls, wall_distance};
+use crate::geometry::{FluidSeed, filled_level, place_fluid, place_walls, wall_distance};
 use crate::grid::CellGrid;
 use crate::pairs::PairList;
 use crate::particles::{FluidParticles, WallParticles};
@@ -15,6 +15,7 @@ use crate::physics::strain_rate::{BinghamParams, FrictionParams};
 use crate::plan::{ModelPlan, StepLimits};
 use crate::real::{Real, Vector, vector_from};
 use crate::scene::{Friction, Scene, SceneError, Wall, WallHeight, WallModel};
+use crate::shapes::RegionShape;
 use crate::sim::{Params, Simulation};
 use crate::skin::Skin;
 use crate::timestep::{DtLimit, DtStats};
@@ -157,6 +158,11 @@ pub(crate) fn build_here<T: Real, const D: usize>(
             return Err(BuildError::EmptyBody(spec.name.clone()));
         }
         wall_pos.extend(parts.iter().map(|p| Vector::<f64, D>::from_fn(|d, _| p[d])));
+        let mut body = body;
+        if let Some((level, rho_g)) = still_water::<D>(scene) {
+            let support = crate::kernel::SUPPORT_OVER_H * resolution.h();
+            body.lie_in_still_water(spec, &scene.domain, (scene.spacing, support), level, rho_g);
+        }
         bodies.push(body);
     }
     let n = &scene.numerics;
@@ -443,4 +449,26 @@ fn friction_params<T: Real>(f: &Friction, gravity: &[f64]) -> FrictionParams<T> 
             .filter(|_| g_down > 0.0)
             .map(|w| (T::of(w.level), T::of(w.density * g_down))),
     }
+}
+
+/// The still water of a scene for sliding bodies (`bodies::StillWater`): the level the lattice
+/// filled of its highest `water level` region (the level the initial pressure starts from) and
+/// that water's rho |g| (Pa/m); None without such a region or where gravity is not along the
+/// last axis (the still water's pressure is then not a function of height alone).
+fn still_water<const D: usize>(scene: &Scene) -> Option<(f64, f64)> {
+    let g = &scene.gravity;
+    if g[D - 1] >= 0.0 || (0..D - 1).any(|d| g[d] != 0.0) {
+        return None;
+    }
+    scene
+        .regions
+        .iter()
+        .filter_map(|r| match r.shape {
+            RegionShape::BelowLevel(level) => Some((
+                filled_level(level, scene.spacing),
+                scene.fluids[r.material].density * -g[D - 1],
+            )),
+            _ => None,
+        })
+        .max_by(|a, b| a.0.total_cmp(&b.0))
 }

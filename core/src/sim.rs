@@ -882,9 +882,9 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
             }
         });
         let (laminar, dummy) = (s.plan.explicit_laminar(), s.plan.dummy_walls());
-        let loads = self.body_loads(s, &consts, laminar, dummy);
-        for (b, (force, torque)) in s.bodies.iter_mut().zip(loads) {
-            b.accelerate(force, torque, gravity, time);
+        let loads = self.body_loads(s, &consts, laminar, dummy, true);
+        for (b, (force, torque, still)) in s.bodies.iter_mut().zip(loads) {
+            b.accelerate_in_water(force, still, torque, gravity, time);
         }
     }
 
@@ -898,8 +898,8 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
             repulsion: T::zero(),
             r0: s.params.repulsion_range,
         };
-        let loads = self.body_loads(s, &consts, true, false);
-        for (b, (force, torque)) in s.bodies.iter_mut().zip(loads) {
+        let loads = self.body_loads(s, &consts, true, false, false);
+        for (b, (force, torque, _)) in s.bodies.iter_mut().zip(loads) {
             b.take_impulse(force, torque, dt);
         }
     }
@@ -907,14 +907,17 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
 
 impl<K> Dispatch<K> {
     /// Force and torque (about the centre of mass) of the fluid on each body from the contact
-    /// terms chosen by `laminar` and `dummy`, summed over the body's particles in index order.
+    /// terms chosen by `laminar` and `dummy`, summed over the body's particles in index order,
+    /// and, with `still_part` for a body in still water, the still water's part of the force
+    /// (`body_force::run`; zero otherwise).
     fn body_loads<T: Real, const D: usize>(
         &self,
         s: &Simulation<T, D>,
         consts: &BodyForceConsts<T>,
         laminar: bool,
         dummy: bool,
-    ) -> Vec<(Vector3<f64>, Vector3<f64>)>
+        still_part: bool,
+    ) -> Vec<(Vector3<f64>, Vector3<f64>, Vector3<f64>)>
     where
         K: Kernel<T>,
     {
@@ -925,20 +928,30 @@ impl<K> Dispatch<K> {
             .iter()
             .map(|b| {
                 let range = b.first..b.first + b.len();
-                let mut out = vec![Vector::<T, D>::zeros(); b.len()];
+                let mut out = vec![[Vector::<T, D>::zeros(); 2]; b.len()];
+                let still = b
+                    .still
+                    .as_ref()
+                    .filter(|_| still_part)
+                    .map(|w| (T::of(w.level), T::of(w.rho_g)));
                 const_dispatch!(body_force::run::<T, K, D>[
                     laminar => [false, true],
                     dummy => [false, true]
-                ](k, consts, inner, walls, range, &mut out));
+                ](k, consts, inner, walls, range, still, &mut out));
+                let embed = |f: &Vector<T, D>| {
+                    Vector3::from_fn(|d, _| if d < D { f[d].to_f64() } else { 0.0 })
+                };
                 let mut force = Vector3::zeros();
                 let mut torque = Vector3::zeros();
-                for (kk, f) in out.iter().enumerate() {
-                    let f = Vector3::from_fn(|d, _| if d < D { f[d].to_f64() } else { 0.0 });
+                let mut still_force = Vector3::zeros();
+                for (kk, [f, fs]) in out.iter().enumerate() {
+                    let f = embed(f);
                     let r = b.state.rotation * b.local[kk];
                     force += f;
                     torque += r.cross(&f);
+                    still_force += embed(fs);
                 }
-                (force, torque)
+                (force, torque, still_force)
             })
             .collect()
     }

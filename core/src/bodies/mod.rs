@@ -79,8 +79,54 @@ pub struct Body {
     pub local: Vec<Vector3<f64>>,
     /// Number of keel particles, the last of `local` (`shell::keel_points`): repulsion only.
     pub keel: usize,
+    /// Unit direction of a sliding or prescribed motion (zero for free motion).
+    pub direction: Vector3<f64>,
+    /// The still water a sliding body lies in (`Body::lie_in_still_water`); None otherwise.
+    pub still: Option<StillWater>,
     /// How it moves.
     motion: Box<dyn Motion>,
+}
+
+/// The still water around a sliding body, for the hydrostatic part of its drive.
+///
+/// Why: the fluid's pressure on a body's particles is a kernel sum, and where the body lies on
+/// the bed its thin rims meet the bed's particles in the same kernels. There the sum puts part
+/// of the still water's push on the bed instead of the body: the Enet & Grilli slide at rest
+/// took 0.0%, -3.8%, -24.8%, -16.5% and -6.8% of its buoyancy's share along the slope at
+/// spacings of 0.03, 0.025, 0.0225, 0.02 and 0.015 m, so its drive (the weight less buoyancy
+/// along the slope) was up to 18% too large, by how the lattice fell on its rims. Along the
+/// bed the still water's force on a body whose base lies on the bed is exact and simple,
+/// rho_w g V_below (z . t) with V_below the volume under the still-water level (the base's
+/// normal has no part along t, so it adds nothing wetted or not): the body takes that in
+/// place of the kernel sum's still-water part, and the kernel sum of what the pressure
+/// departs from still water (`Body::accelerate`). Across the bed, and for bodies that are
+/// not sliding, the kernel sum stays whole.
+#[derive(Clone, Debug)]
+pub struct StillWater {
+    /// The still-water level (m, on the last axis).
+    pub level: f64,
+    /// rho_w |g| (Pa/m), gravity along -`vertical`.
+    pub rho_g: f64,
+    /// The vertical axis (the last).
+    pub vertical: usize,
+    /// Points that sample the body's volume, offsets from its centre (m), each standing for
+    /// `cell` of it (m3; m2 in 2D).
+    samples: Vec<Vector3<f64>>,
+    cell: f64,
+}
+
+impl StillWater {
+    /// The body's volume under the level with its centre at `centre` (translation only: a
+    /// sliding body does not turn).
+    pub fn volume_below(&self, centre: &Vector3<f64>) -> f64 {
+        let v = self.vertical;
+        self.cell
+            * self
+                .samples
+                .iter()
+                .filter(|p| centre[v] + p[v] < self.level)
+                .count() as f64
+    }
 }
 
 impl Clone for Body {
@@ -97,6 +143,8 @@ impl Clone for Body {
             planar: self.planar,
             local: self.local.clone(),
             keel: self.keel,
+            direction: self.direction,
+            still: self.still.clone(),
             motion: self.motion.boxed(),
         }
     }
@@ -148,9 +196,62 @@ impl Body {
             planar: domain.min.len() == 2,
             local: sh.particles.iter().map(|x| x - centre).collect(),
             keel: sh.keel,
+            still: None,
+            direction: sh.direction,
             motion: motions::for_scene(&spec.motion, sh.direction, sh.normal),
         };
         (body, sh.particles)
+    }
+
+    /// Lets a sliding body take the still water's part of its drive exactly ([`StillWater`]):
+    /// the water's surface at rest is at `level` (m), and rho_w |g| is `rho_g` (Pa/m), with
+    /// gravity along the last axis. The body's volume is sampled on a lattice of dp/2 inside
+    /// `domain` (the part the fluid touches), each sample standing for an equal share of its
+    /// volume.
+    ///
+    /// Only a body that starts under the level by at least `support` (m, the kernel's) takes
+    /// it: the exact force assumes water all round the body but its base, and a body at the
+    /// surface runs partly dry: its top leaves the water behind as it moves off, and there the
+    /// exact force still puts the still water's weight. Heinrich's block, whose top starts at
+    /// the still-water line, reached the foot of its slope at 0.84 s with it, against 0.97 s
+    /// without (the experiment's: about 1.0 s), moving at 0.87 m/s against 0.66 m/s (about
+    /// 0.6). Other motions are left as they are.
+    pub fn lie_in_still_water(
+        &mut self,
+        spec: &RigidBody,
+        domain: &Aabb,
+        (dp, support): (f64, f64),
+        level: f64,
+        rho_g: f64,
+    ) {
+        if !matches!(spec.motion, crate::scene::BodyMotion::Sliding { .. }) {
+            return;
+        }
+        let dim = domain.min.len();
+        let centre = self.state.start;
+        let mut samples = Vec::new();
+        crate::shapes::lattice_points(&spec.shape, dim, 0.5 * dp, |p| {
+            if (0..dim).all(|d| p[d] >= domain.min[d] && p[d] <= domain.max[d]) {
+                samples.push(Vector3::new(p[0], p[1], p[2]) - centre);
+            }
+        });
+        // The body's top to within a quarter spacing (the samples' half spacing).
+        let top = samples
+            .iter()
+            .map(|p| centre[dim - 1] + p[dim - 1])
+            .fold(f64::NEG_INFINITY, f64::max)
+            + 0.25 * dp;
+        if samples.is_empty() || top > level - support {
+            return;
+        }
+        let cell = self.volume / samples.len() as f64;
+        self.still = Some(StillWater {
+            level,
+            rho_g,
+            vertical: dim - 1,
+            samples,
+            cell,
+        });
     }
 
     /// Number of particles.
@@ -213,6 +314,30 @@ impl Body {
         let v = s.velocity + s.omega.cross(&r);
         let a = s.acceleration + s.alpha.cross(&r) + s.omega.cross(&s.omega.cross(&r));
         (s.centre + r, v, a)
+    }
+
+    /// [`Body::accelerate`] with the fluid's `force` split as [`StillWater`] says: along a
+    /// sliding body's direction t the kernel sum of the still-water pressure alone,
+    /// `still_force`, is replaced by the exact rho_w g V_below (z . t). A body without still
+    /// water takes `force` as it is.
+    pub fn accelerate_in_water(
+        &mut self,
+        force: Vector3<f64>,
+        still_force: Vector3<f64>,
+        torque: Vector3<f64>,
+        gravity: Vector3<f64>,
+        time: f64,
+    ) {
+        let force = match &self.still {
+            Some(w) => {
+                let up = Vector3::from_fn(|d, _| if d == w.vertical { 1.0 } else { 0.0 });
+                let exact = up * (w.rho_g * w.volume_below(&self.state.centre));
+                let t = self.direction;
+                force + t * t.dot(&(exact - still_force))
+            }
+            _ => force,
+        };
+        self.accelerate(force, torque, gravity, time);
     }
 
     /// Takes the force and torque of the fluid at the current state and sets the body's
@@ -495,6 +620,65 @@ mod tests {
             &in_bed,
         );
         assert_eq!(b.keel, 0);
+    }
+
+    #[test]
+    fn a_submerged_slide_takes_the_still_waters_drive_exactly() {
+        // The Heinrich block's triangle (area 0.125 m2) on its 45 degree slope, 0.2 m under
+        // the still water (level 1.2 m), density 2000 kg/m3.
+        let motion = BodyMotion::Sliding {
+            direction: vec![1.0, -1.0],
+            friction: 0.0,
+            stop_after: None,
+        };
+        let tri = RegionShape::Polygon(vec![[0.0, 1.0], [0.5, 1.0], [0.5, 0.5]]);
+        let (dp, support) = (0.02, 0.06);
+        let rho_g = 1000.0 * 9.81;
+        let make = |level: f64| {
+            let (mut b, _) = Body::new(
+                &spec(tri.clone(), motion.clone()),
+                &big(2),
+                dp,
+                0.06,
+                0,
+                Vector3::y(),
+                &|_| false,
+            );
+            b.lie_in_still_water(
+                &spec(tri.clone(), motion.clone()),
+                &big(2),
+                (dp, support),
+                level,
+                rho_g,
+            );
+            b
+        };
+        let mut b = make(1.2);
+        let w = b
+            .still
+            .as_ref()
+            .expect("submerged by more than the support");
+        assert!((w.volume_below(&b.state.centre) - b.volume).abs() < 1e-12);
+        // Lifted by 0.45 m the triangle spans y = 0.95-1.45 m, its wide edge on top: under the
+        // level lies the corner at its apex, half its height, so a quarter of its area.
+        let c = b.state.centre;
+        let lifted = Vector3::new(c.x, c.y + 0.45, 0.0);
+        let below = w.volume_below(&lifted);
+        assert!(
+            (below / b.volume - 0.25).abs() < 0.02,
+            "{}",
+            below / b.volume
+        );
+        // Whatever the kernel sum gave for still water alone, the drive along the slope is the
+        // exact one: (m g + rho_w g V z) . t / m, t = (1, -1) / sqrt 2.
+        let g = Vector3::new(0.0, -9.81, 0.0);
+        let still_sum = Vector3::new(-400.0, 900.0, 0.0);
+        b.accelerate_in_water(still_sum, still_sum, Vector3::zeros(), g, 0.0);
+        let t = Vector3::new(1.0, -1.0, 0.0) / 2f64.sqrt();
+        let exact = (g * b.mass + Vector3::y() * rho_g * b.volume).dot(&t) / b.mass;
+        assert!((b.state.acceleration.dot(&t) - exact).abs() < 1e-9);
+        // A body whose top is within the support of the level keeps the kernel sum.
+        assert!(make(1.05).still.is_none());
     }
 
     #[test]

@@ -22,7 +22,12 @@ pub struct BodyForceConsts<T: Real> {
     pub r0: T,
 }
 
-/// Force (N; N/m in 2D) on each wall particle of `range` into `out` (one per particle).
+/// Force (N; N/m in 2D) on each wall particle of `range` into `out` (one per particle), and
+/// beside it the part of the dummy-wall pressure reaction that the still water alone gives:
+/// the same pairs' pressure term with p_a and p_w replaced by rho_w |g| (level - z)+ at the
+/// fluid and the wall particle, `still` = (level, rho_w |g|) (zero without it). The pressure
+/// term is linear in (p_a, p_w), so the force less that part is the kernel sum of what the
+/// pressure departs from still water (`bodies::StillWater`).
 /// `LAMINAR`: the no-slip viscous reaction; `DUMMY`: the dummy-wall pressure reaction.
 pub fn run<T: Real, K: Kernel<T>, const D: usize, const LAMINAR: bool, const DUMMY: bool>(
     kernel: &K,
@@ -30,7 +35,8 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize, const LAMINAR: bool, const DUM
     inner: Inner<'_, T, D>,
     walls: WallView<'_, T, D>,
     range: Range<usize>,
-    out: &mut [Vector<T, D>],
+    still: Option<(T, T)>,
+    out: &mut [[Vector<T, D>; 2]],
 ) {
     let fluid = inner.fluid;
     let contact = ContactTerms {
@@ -48,6 +54,12 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize, const LAMINAR: bool, const DUM
         .for_each(|(out, w)| {
             let xw = walls.pos[w];
             let mut force = Vector::<T, D>::zeros();
+            let mut still_force = Vector::<T, D>::zeros();
+            let hydro = |z: T| match still {
+                Some((level, rho_g)) if z < level => rho_g * (level - z),
+                _ => T::zero(),
+            };
+            let p_still_w = hydro(xw[D - 1]);
             inner
                 .grid
                 .for_each_neighbour(&xw, fluid.pos, |a, r_wa, r2| {
@@ -70,7 +82,19 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize, const LAMINAR: bool, const DUM
                     };
                     pair::wall_contact(&mut acc, &contact, &pair);
                     force -= acc * fluid.mass[a];
+                    // The pairs the pressure term took (`wall_contact`'s condition).
+                    if DUMMY && still.is_some() && pair.p_w >= T::zero() {
+                        let p_still_a = hydro(fluid.pos[a][D - 1]);
+                        still_force -= pair::pressure(
+                            pair.vol_w,
+                            p_still_a,
+                            p_still_w,
+                            pair.inv_rho_a,
+                            pair.f,
+                            &pair.r,
+                        ) * fluid.mass[a];
+                    }
                 });
-            *out = force;
+            *out = [force, still_force];
         });
 }

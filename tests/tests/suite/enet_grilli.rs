@@ -72,7 +72,7 @@ fn gauges(case: u32) -> [[f64; 2]; 4] {
     [[x0, 0.045], [1.569, 0.35], [2.029, 0.045], [2.029, 0.499]]
 }
 
-fn scene(case: u32, free: bool, spacing: Option<f64>) -> Scene {
+pub(super) fn scene(case: u32, free: bool, spacing: Option<f64>) -> Scene {
     let name = format!("enet-grilli-2007-d{case}.sw");
     let mut src = std::fs::read_to_string(scenarios_dir().join(&name)).expect("bundled");
     assert!(src.contains(LAW_LINE), "the scenario's motion line");
@@ -204,7 +204,7 @@ fn run_case_in<T: Real>(
 /// run side by side to 1.05 s (`slidewave run`, f64, 0.03 m), the cut and the whole tank
 /// read the same to 0.03 mm at every gauge up to 0.25 s, and gauge 4, 0.27 m from the cut,
 /// parts from the whole tank's by 0.1 mm and more from 0.55 s on.
-const CUT: f64 = 2.3;
+pub(super) const CUT: f64 = 2.3;
 
 /// The start of the d120 run: healthy, the slide on its law, a trough forming above it and
 /// still water at the gauges the first wave has not reached.
@@ -391,8 +391,15 @@ fn d120_free_coarse_f64() {
 /// the law runs' (which lag by 0.06 to 0.13 s) with a slide that runs ahead of the
 /// laboratory's early on, so this is not a sign that the free slide moves right. No
 /// particle was excluded.
+///
+/// These figures predate the exact still-water drive of a sliding body
+/// (`slidewave_core::bodies::StillWater`). At 0.02 m the kernel sum had given the slide at
+/// rest 16.5% less than its buoyancy's share along the slope, so this run's drive was 12% too
+/// large: that is its fast start (1.456 m/s2 over 0.01-0.1 s; with the fix 1.307, the ideal
+/// flow's 1.330: `slide_added_mass`). With the fix the run should fall further behind the
+/// laboratory's; it has not been run again.
 #[test]
-#[ignore = "does not match yet (d120 free, 0.02 m: displacement 0.553 m at 1 s (lab 0.528), 1.565 m at 2 s (lab 1.880, -16.8%), speed 1.08 m/s at 2 s (law 1.47); gauge 1 NRMSE 0.284; 100 min on two cores)"]
+#[ignore = "does not match yet (d120 free, 0.02 m, before the exact still-water drive: displacement 0.553 m at 1 s (lab 0.528), 1.565 m at 2 s (lab 1.880, -16.8%), speed 1.08 m/s at 2 s (law 1.47); gauge 1 NRMSE 0.284; 100 min on two cores)"]
 fn d120_free_fine_f64() {
     let Some(o) = run_case::<f64>(120, true, Some(0.02), 2.0) else {
         return;

@@ -32,6 +32,7 @@ mod poiseuille;
 mod rigid_body;
 mod rzadkiewicz;
 mod scenarios;
+mod slide_added_mass;
 mod slide_law;
 mod threads;
 mod towed_drag;
