@@ -429,6 +429,30 @@ fn d189_law_coarse_f64() {
     }
 }
 
+/// The d189 law run at 0.02 m against the agreement asked of a validated case. Measured once
+/// (`slidewave run` on the d189 scenario with `--spacing 0.02`, f64, the whole tank, 263,640
+/// particles, 11,373 steps, 5,656 s on two cores with other work beside it; compared by the
+/// `enet_grilli_table` example, build of a29aada):
+///
+/// | gauge | crest / trough mm (lab) | Pearson | NRMSE | lead s | Pearson / NRMSE at the lead |
+/// |---|---|---|---|---|---|
+/// | 1 | +1.44 / -5.26 (+0.62 / -3.21) | 0.911 | 0.300 | -0.076 | 0.978 / 0.264 |
+/// | 2 | +1.83 / -6.18 (+1.82 / -4.70) | 0.907 | 0.170 | -0.066 | 0.984 / 0.116 |
+/// | 3 | +9.60 / -9.87 (+8.33 / -9.80) | 0.750 | 0.174 | -0.106 | 0.967 / 0.095 |
+/// | 4 | +3.64 / -5.05 (+3.19 / -4.72) | 0.755 | 0.190 | -0.120 | 0.982 / 0.093 |
+///
+/// Every gauge is closer to the record than at 0.03 m (`d189_law_coarse_f64`), and with its
+/// lag taken out each correlates at 0.97-0.98: the waves' shape is right and they come 0.07 to
+/// 0.12 s late. On that lag gauges 3 and 4 fail Pearson >= 0.8, and gauge 1 fails
+/// NRMSE <= 0.25 on its trough, 1.6 times the record's.
+#[test]
+#[ignore = "does not match yet (d189, law, 0.02 m: Pearson 0.911, 0.907, 0.750, 0.755; NRMSE 0.300, 0.170, 0.174, 0.190; every gauge lags by 0.07 to 0.12 s; 95 min on two cores)"]
+fn d189_law_fine_f64() {
+    if let Some(o) = run_case::<f64>(189, false, Some(0.02), 2.0) {
+        agrees(&o);
+    }
+}
+
 #[test]
 #[ignore = "2 s at 0.02 m (263,642 particles): about 2 h on two cores; the reference for D120_COARSE"]
 fn d120_law_fine_f64() {
