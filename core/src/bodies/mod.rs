@@ -99,8 +99,8 @@ pub struct Body {
 /// rho_w g V_below (z . t) with V_below the volume under the still-water level (the base's
 /// normal has no part along t, so it adds nothing wetted or not): the body takes that in
 /// place of the kernel sum's still-water part, and the kernel sum of what the pressure
-/// departs from still water (`Body::accelerate`). Across the bed, and for bodies that are
-/// not sliding, the kernel sum stays whole.
+/// departs from still water (`Body::accelerate_in_water`). Across the bed, and for bodies
+/// that are not sliding, the kernel sum stays whole.
 #[derive(Clone, Debug)]
 pub struct StillWater {
     /// The still-water level (m, on the last axis).
@@ -214,8 +214,8 @@ impl Body {
     /// surface runs partly dry: its top leaves the water behind as it moves off, and there the
     /// exact force still puts the still water's weight. Heinrich's block, whose top starts at
     /// the still-water line, reached the foot of its slope at 0.84 s with it, against 0.97 s
-    /// without (the experiment's: about 1.0 s), moving at 0.87 m/s against 0.66 m/s (about
-    /// 0.6). Other motions are left as they are.
+    /// without (the experiment's: about 1.0 s), moving horizontally at 0.87 m/s against
+    /// 0.66 m/s (about 0.6). Other motions are left as they are.
     pub fn lie_in_still_water(
         &mut self,
         spec: &RigidBody,
