@@ -342,6 +342,7 @@ pub(crate) fn build_here<T: Real, const D: usize>(
         },
     );
     plan.body_spacings = bodies.iter().map(|b| b.thickness(dp) / dp).collect();
+    plan.body_still_water = bodies.iter().map(|b| b.still.is_some()).collect();
     if plan.implicit_viscosity {
         let entries = implicit_viscosity::entries_estimate(
             fluid.len() as u64,

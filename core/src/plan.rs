@@ -51,6 +51,10 @@ pub struct ModelPlan {
     /// Each body's thickness in spacings (`Body::thickness` / dp), in the order of `bodies`:
     /// set by the builder once the bodies are placed (empty before).
     pub body_spacings: Vec<f64>,
+    /// Whether each body takes the still water's part of its drive exactly
+    /// (`bodies::StillWater`: a sliding body under the still water), in the order of `bodies`:
+    /// set by the builder (empty before).
+    pub body_still_water: Vec<bool>,
 }
 
 /// A body moved by the fluid and thinner than this many spacings gets a note in the plan: it
@@ -120,6 +124,7 @@ impl ModelPlan {
                 .map(|b| !matches!(b.motion, BodyMotion::Prescribed { .. }))
                 .collect(),
             body_spacings: Vec::new(),
+            body_still_water: Vec::new(),
         }
     }
 
@@ -269,9 +274,16 @@ impl fmt::Display for ModelPlan {
                 self.bodies
                     .iter()
                     .enumerate()
-                    .map(|(k, b)| match self.body_spacings.get(k) {
-                        Some(n) => format!("{b}, {n:.1} spacings thick"),
-                        None => b.clone(),
+                    .map(|(k, b)| {
+                        let still = if self.body_still_water.get(k) == Some(&true) {
+                            ", still water's drive exact"
+                        } else {
+                            ""
+                        };
+                        match self.body_spacings.get(k) {
+                            Some(n) => format!("{b}, {n:.1} spacings thick{still}"),
+                            None => format!("{b}{still}"),
+                        }
                     })
                     .collect::<Vec<_>>()
                     .join("; ")

@@ -379,6 +379,8 @@ fn force_at_rest<T: Real>() -> Vec<(f64, f64, f64)> {
             let mut scene = enet_grilli::scene(120, true, Some(dp));
             scene.domain.max[0] = enet_grilli::CUT;
             let sim = build::<T, 3>(&scene).expect("builds");
+            let plan = sim.plan.to_string();
+            assert!(plan.contains("still water's drive exact"), "{plan}");
             let b = &sim.bodies[0];
             let th = THETA_DEG.to_radians();
             let along = b.force[0] * th.cos() - b.force[2] * th.sin();
