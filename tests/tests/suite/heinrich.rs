@@ -1,8 +1,9 @@
-//! Heinrich's (1992) rigid block (seed section 3.1, Table 1), `scenarios/heinrich-1992-block.sw`
-//! at its own spacing (0.02 m): after the acceleration phase the block moves at about 0.6 m/s,
-//! it reaches the foot of the slope at about 1.0 s, and the largest run-up is about 0.10 m.
+//! Heinrich's (1992) rigid block, `scenarios/heinrich-1992-block.sw` at its own spacing
+//! (0.02 m), against the figures reported for that experiment: after the acceleration phase
+//! the block moves at about 0.6 m/s, it reaches the foot of the slope at about 1.0 s, and the
+//! largest run-up is about 0.10 m.
 //!
-//! The seed's 0.6 m/s and 1.0 s agree with each other only as the horizontal velocity: the toe
+//! The 0.6 m/s and the 1.0 s agree with each other only as the horizontal velocity: the toe
 //! travels 0.707 m along the slope, which at 0.6 m/s along the slope would take over 1.2 s
 //! without the acceleration phase. So the test reads 0.6 m/s as the horizontal component
 //! (and prints the speed along the slope). Run-up: the highest water particle above the
@@ -88,11 +89,11 @@ fn check(f: &Figures) {
 }
 
 #[test]
-fn heinrich_block_matches_the_seed_f64() {
+fn heinrich_block_matches_the_reported_figures_f64() {
     check(&heinrich::<f64>());
 }
 
 #[test]
-fn heinrich_block_matches_the_seed_f32() {
+fn heinrich_block_matches_the_reported_figures_f32() {
     check(&heinrich::<f32>());
 }
