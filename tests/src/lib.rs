@@ -360,6 +360,16 @@ pub fn moving_average(x: &[f64], n: usize) -> Vec<f64> {
         .collect()
 }
 
+/// Least-squares slope of (x, y) points: sum (x - mean x)(y - mean y) / sum (x - mean x)^2.
+pub fn least_squares_slope(points: &[(f64, f64)]) -> f64 {
+    let n = points.len() as f64;
+    let mx = points.iter().map(|p| p.0).sum::<f64>() / n;
+    let my = points.iter().map(|p| p.1).sum::<f64>() / n;
+    let num: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let den: f64 = points.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    num / den
+}
+
 /// Linear interpolation of (t, y) samples at time `t` (held at the ends).
 pub fn interpolate(ts: &[f64], ys: &[f64], t: f64) -> f64 {
     let n = ts.len();

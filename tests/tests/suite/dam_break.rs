@@ -15,7 +15,7 @@
 
 use slidewave_cases::{benchmark_dam_break, dam_break_2d, dam_break_3d};
 use slidewave_core::{Real, build};
-use slidewave_tests::{FrontPoint, advance, front, martin_moyce};
+use slidewave_tests::{FrontPoint, advance, front, least_squares_slope, martin_moyce};
 
 /// Simulated Z at each reference T in [t_lo, t_hi], with the reference points.
 fn fronts<T: Real>(across: usize, t_lo: f64, t_hi: f64) -> Option<Vec<(FrontPoint, f64)>> {
@@ -56,16 +56,6 @@ fn rms_relative(pairs: &[(FrontPoint, f64)]) -> f64 {
         .sqrt()
 }
 
-/// Least-squares slope of (T, Z) pairs.
-fn slope(points: &[(f64, f64)]) -> f64 {
-    let n = points.len() as f64;
-    let mt = points.iter().map(|p| p.0).sum::<f64>() / n;
-    let mz = points.iter().map(|p| p.1).sum::<f64>() / n;
-    let num: f64 = points.iter().map(|p| (p.0 - mt) * (p.1 - mz)).sum();
-    let den: f64 = points.iter().map(|p| (p.0 - mt).powi(2)).sum();
-    num / den
-}
-
 fn martin_moyce_rms<T: Real>() {
     let Some(pairs) = fronts::<T>(40, 0.5, 2.5) else {
         return;
@@ -98,7 +88,7 @@ fn front_speed<T: Real>() {
     };
     let sim: Vec<(f64, f64)> = pairs.iter().map(|(p, z)| (p.t, *z)).collect();
     let exp: Vec<(f64, f64)> = pairs.iter().map(|(p, _)| (p.t, p.z)).collect();
-    let (s, e) = (slope(&sim), slope(&exp));
+    let (s, e) = (least_squares_slope(&sim), least_squares_slope(&exp));
     let rms = rms_relative(&pairs);
     eprintln!(
         "dam break {}: front speed dZ/dT {s:.3} vs experiment {e:.3}; RMS position error {rms:.4}",

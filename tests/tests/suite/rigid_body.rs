@@ -8,7 +8,7 @@ use slidewave_cases::hydrostatic_tank;
 use slidewave_core::Real;
 use slidewave_core::build;
 use slidewave_core::scene::{BodyMotion, RegionShape, RigidBody, Scene};
-use slidewave_tests::advance;
+use slidewave_tests::{advance, least_squares_slope};
 
 const G: f64 = 9.81;
 
@@ -77,11 +77,7 @@ fn falls_with_added_mass_acceleration<T: Real, const D: usize>(dp: f64) {
             .copied()
             .filter(|s| s.0 >= from - 1e-9 && s.0 <= to + 1e-9)
             .collect();
-        let n = fit.len() as f64;
-        let mt = fit.iter().map(|s| s.0).sum::<f64>() / n;
-        let mv = fit.iter().map(|s| s.1).sum::<f64>() / n;
-        fit.iter().map(|s| (s.0 - mt) * (s.1 - mv)).sum::<f64>()
-            / fit.iter().map(|s| (s.0 - mt).powi(2)).sum::<f64>()
+        least_squares_slope(&fit)
     };
     let start = slope(0.0025, 0.0125);
     let later = slope(0.0125, 0.05);

@@ -38,7 +38,7 @@
 use crate::enet_grilli;
 use nalgebra::{DMatrix, DVector, Matrix2, Vector3};
 use slidewave_core::{Real, build};
-use slidewave_tests::advance;
+use slidewave_tests::{advance, least_squares_slope};
 
 /// A body z = h(x, y) >= 0 on the bed z = 0 (the body's frame: x down the slope from the
 /// middle of its base, z normal to the bed), over the footprint of radius `radius(angle)`.
@@ -326,11 +326,7 @@ fn free_start<T: Real>(spacing: Option<f64>) -> f64 {
             samples.push((sim.time, sim.bodies[0].state.speed));
         }
     }
-    let n = samples.len() as f64;
-    let mt = samples.iter().map(|s| s.0).sum::<f64>() / n;
-    let mv = samples.iter().map(|s| s.1).sum::<f64>() / n;
-    samples.iter().map(|s| (s.0 - mt) * (s.1 - mv)).sum::<f64>()
-        / samples.iter().map(|s| (s.0 - mt).powi(2)).sum::<f64>()
+    least_squares_slope(&samples)
 }
 
 fn starts_with_the_ideal_added_mass<T: Real>(spacing: Option<f64>) {
