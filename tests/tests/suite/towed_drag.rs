@@ -49,6 +49,26 @@
 //! | towed, Riemann scheme (Zhang, Hu & Adams 2017) | 0.02 m | 61.3 | 60.6 | 23.9 |
 //! | ellipse, towed, Riemann scheme | 0.02 m | 65.2 | 65.4 | 19.3 |
 //!
+//! And the knobs that table left untried ([`towed_slide_drag_more_knobs`], the mound towed,
+//! build of 8315644, where the first row reads 54.4 / 53.2 / 23.7):
+//!
+//! | case | dp | body | fluid | backstop |
+//! |---|---|---|---|---|
+//! | cubic spline kernel (default Wendland C2) | 0.02 m | 69.8 | 60.4 | 28.5 |
+//! | CFL coefficient 0.1 (default 0.25) | 0.02 m | 54.2 | 53.0 | 18.2 |
+//! | walls of repulsive particles alone (no dummy pressure) | 0.02 m | 123.2 | 109.0 | 112.4 |
+//! | artificial viscosity, density diffusion and shifting all off | 0.02 m | 109.1 | 110.6 | 63.5 |
+//! | shifting coefficient 6 (default 2) | 0.02 m | 53.8 | 52.5 | 23.5 |
+//! | artificial viscosity 0.05 | 0.02 m | 64.9 | 64.3 | 22.1 |
+//! | delta 0.3 (default 0.1) | 0.02 m | 52.2 | 50.5 | 19.1 |
+//!
+//! The time step does not move it. None of the regularising terms, raised, lowers it by more
+//! than 4% (a stronger artificial viscosity raises it by a fifth), while with all three off
+//! the particles' disorder doubles it. The cubic kernel raises it by 28%, and with it the
+//! water's momentum gains 13% less than the body loses (12% with repulsive walls, 4% at most
+//! in the other rows); I did not look for where the rest goes. Repulsive walls alone, where
+//! the backstop carries the whole push, more than double it.
+//!
 //! And against the spacing (the Galilean pair's 2.5 m tank, 0.6-1.0 s): 53.4, 41.8 and
 //! 37.0 N/m at 0.02, 0.01 and 0.005 m (4, 8 and 16 spacings across the body).
 //!
@@ -334,20 +354,19 @@ fn backstop<T: Real>(sim: &Simulation<T, 2>) -> f64 {
 /// exerts no horizontal force on a closed body, so this is the part of the pressure drag that
 /// comes from the particles' arrangement around the body alone.
 fn ambient_drag<T: Real>(sim: &Simulation<T, 2>, level: f64) -> f64 {
-    use slidewave_core::kernel::{Kernel, KernelKind, WendlandC2};
+    use slidewave_core::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
     let res = &sim.params.resolution;
-    assert!(
-        matches!(res.kernel, KernelKind::WendlandC2),
-        "the towing tanks use the default kernel"
-    );
     let h = res.dp * res.h_over_dp;
-    let kernel = WendlandC2::<f64>::new(h, 2);
+    let f_of = |r: f64| match res.kernel {
+        KernelKind::WendlandC2 => WendlandC2::<f64>::new(h, 2).f(r),
+        KernelKind::CubicSpline => CubicSpline::<f64>::new(h, 2).f(r),
+    };
     let (rho0, g) = (sim.params.rho0[0].to_f64(), -sim.params.gravity[1].to_f64());
     let head = |z: f64| rho0 * g * (level - z);
     let mut drag = 0.0;
     for_each_body_pair(sim, T::of(2.0 * h), |a, w, r, r2| {
         let (za, zw) = (sim.fluid.pos[a][1].to_f64(), sim.walls.pos[w][1].to_f64());
-        let f = kernel.f(r2.to_f64().sqrt());
+        let f = f_of(r2.to_f64().sqrt());
         let (va, vw) = (sim.fluid.vol[a].to_f64(), sim.walls.vol[w].to_f64());
         drag -= va * vw * (head(za) + head(zw)) * f * r[0].to_f64();
     });
@@ -522,6 +541,37 @@ fn towed_slide_drag_table() {
         ellipse_fitted.body < ellipse_drag.body && ellipse_fitted.body > 0.5 * ellipse_drag.body,
         "{ellipse_fitted:?} {ellipse_drag:?}"
     );
+}
+
+/// The knobs the table above left untried: the cubic spline kernel, a smaller time step,
+/// walls of repulsive particles alone, and every dissipative term off at once.
+#[test]
+#[ignore = "for the note: more candidates for the drag (about 2 minutes on two cores)"]
+fn towed_slide_drag_more_knobs() {
+    let setup = (4.0, [1.0, 1.5]);
+    let mound = Towed::lattice(Outline::Mound, 0.1);
+    let d: Vec<Drag> = [
+        "",
+        "kernel cubic",
+        "set cfl 0.1",
+        "set wall_model repulsive",
+        "set artificial_viscosity 0\nset delta 0\nset shifting off",
+        "set shifting_coef 6",
+        "set artificial_viscosity 0.05",
+        "set delta 0.3",
+    ]
+    .iter()
+    .map(|extra| drag::<f64>(0.02, mound, true, setup, extra))
+    .collect();
+    let base = &d[0];
+    // The time step is not the cause (measured: 0.4% apart).
+    assert_within(&d[2], base, 0.05);
+    // More regularisation does not bring it down by more than a tenth (measured: 4% at most).
+    for more in &d[5..] {
+        assert!(more.body > 0.9 * base.body, "{more:?} against {base:?}");
+    }
+    // With no regularisation at all the disorder raises it (measured: doubled).
+    assert!(d[4].body > 1.5 * base.body, "{:?} against {base:?}", d[4]);
 }
 
 /// A cylinder of diameter 0.1 m towed at 0.5 m/s at Re = U D / nu = 20 (water 2.5 Pa s, the
