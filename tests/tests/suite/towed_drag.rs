@@ -69,6 +69,28 @@
 //! in the other rows); I did not look for where the rest goes. Repulsive walls alone, where
 //! the backstop carries the whole push, more than double it.
 //!
+//! Nor does streamlining lower it ([`towed_drag_against_thickness`]: ellipses b long, 0.3 m
+//! above the bed under 1 m of water, 0.02 m, N/m, with the drag coefficient on T and on
+//! T + 2.5 h):
+//!
+//! | thickness | body | fluid | Cd on T | Cd on T + 2.5 h |
+//! |---|---|---|---|---|
+//! | T = 0.082 m (b / T = 4.8) | 48.7 | 41.2 | 1.65 | 0.86 |
+//! | 2 T = 0.164 m (2.4) | 81.3 | 75.6 | 1.37 | 0.94 |
+//! | 4 T = 0.328 m (1.2) | 193.5 | 193.4 | 1.63 | 1.33 |
+//!
+//! An ellipse of aspect 4.8 takes the drag coefficient of the near-circle (whose 1.63 the
+//! channel's blockage of a third raises above an unbounded cylinder's 1.2 at this Reynolds
+//! number): the SPH flow separates from a streamlined body as from a bluff one.
+//!
+//! And it does so at once ([`towed_drag_history`]: the ellipse b by T towed at U from rest,
+//! the mean force over each 0.1 s, N/m): 142.1 over 0-0.1 s (the start's impulse), then 57.7,
+//! 83.0, 42.6, 33.2, 57.9, 70.9, 55.6, 70.6, 59.0, 46.5, 62.7, 67.7, 57.9 and 61.8 to 1.5 s.
+//! Over 0.1-0.2 s the body has moved less than half its length, and in the continuum a
+//! streamlined body moving steadily that soon after its start takes almost no drag. So the
+//! drag is not carried by a wake that grows with the distance travelled: it is a property of
+//! the discrete flow near the body from the first tenths of a second.
+//!
 //! And against the spacing (the Galilean pair's 2.5 m tank, 0.6-1.0 s): 53.4, 41.8 and
 //! 37.0 N/m at 0.02, 0.01 and 0.005 m (4, 8 and 16 spacings across the body).
 //!
@@ -126,6 +148,8 @@ enum Outline {
     Ellipse,
     /// A rectangle `length` m long and T thick, aligned with the motion.
     Plate { length: f64 },
+    /// An ellipse b long and `thickness` m thick.
+    Oval { thickness: f64 },
 }
 
 /// The towed body: its outline, the height of its lowest point above the bed (m), and whether
@@ -193,6 +217,13 @@ fn outline_points(outline: Outline, x_mid: f64, lift: f64) -> Vec<(f64, f64)> {
             for i in 0..2 * n {
                 let th = std::f64::consts::PI * i as f64 / n as f64;
                 let (a, c) = (0.5 * B, 0.5 * T_SLIDE);
+                pts.push((x_mid + a * th.cos(), lift + c + c * th.sin()));
+            }
+        }
+        Outline::Oval { thickness } => {
+            for i in 0..2 * n {
+                let th = std::f64::consts::PI * i as f64 / n as f64;
+                let (a, c) = (0.5 * B, 0.5 * thickness);
                 pts.push((x_mid + a * th.cos(), lift + c + c * th.sin()));
             }
         }
@@ -572,6 +603,82 @@ fn towed_slide_drag_more_knobs() {
     }
     // With no regularisation at all the disorder raises it (measured: doubled).
     assert!(d[4].body > 1.5 * base.body, "{:?} against {base:?}", d[4]);
+}
+
+/// The drag against the body's thickness: ellipses b long and T, 2T and 4T thick, 0.3 m
+/// above the bed under 1 m of water, towed over 1.0-1.5 s at 0.02 m.
+#[test]
+#[ignore = "for the note: the drag against the thickness (about 5 minutes on two cores)"]
+fn towed_drag_against_thickness() {
+    let setup = (4.0, [1.0, 1.5]);
+    let q = 0.5 * 1000.0 * U * U;
+    let cd: Vec<f64> = [1.0, 2.0, 4.0]
+        .iter()
+        .map(|k| {
+            let oval = Towed::lattice(
+                Outline::Oval {
+                    thickness: k * T_SLIDE,
+                },
+                0.3,
+            )
+            .under(1.0);
+            let d = drag::<f64>(0.02, oval, true, setup, "");
+            let cd = d.body / (q * k * T_SLIDE);
+            eprintln!(
+                "| thickness {:.3} m | Cd on T {cd:.2} | Cd on T + 2.5 h {:.2} |",
+                k * T_SLIDE,
+                d.body / (q * (k * T_SLIDE + 2.5 * 0.03))
+            );
+            cd
+        })
+        .collect();
+    // The slender ellipse drags as the near-circle does (measured: 1.65 against 1.63). This
+    // bound fails once the flow stays attached to a streamlined body, as it would at this
+    // Reynolds number: then the module doc is out of date.
+    assert!(cd[0] > 0.7 * cd[2], "{cd:?}");
+}
+
+/// The drag's history from an impulsive start: the slender ellipse (b by T, 0.1 m above the
+/// bed under 0.4 m), towed at U from t = 0, mean body force over every 0.1 s to 1.5 s.
+#[test]
+#[ignore = "for the note: the drag's history (about 1 minute on two cores)"]
+fn towed_drag_history() {
+    let body = Towed::lattice(Outline::Ellipse, 0.1);
+    let mut sim = build::<f64, 2>(&scene(
+        0.02,
+        (body.outline, body.lift, body.water),
+        4.0,
+        Some(U),
+        "",
+    ))
+    .expect("builds");
+    let mut means = Vec::new();
+    let (mut impulse, mut next) = (0.0, 0.1);
+    while sim.time < 1.5 - 1e-12 {
+        let dt = match sim.step(next) {
+            Ok(dt) => dt,
+            Err(e) => panic!("the run stopped: {e}"),
+        };
+        impulse -= sim.bodies[0].force[0] * dt;
+        if (sim.time - next).abs() <= 1e-12 {
+            means.push(impulse / 0.1);
+            eprintln!("| {:.1}-{:.1} s | {:.1} |", next - 0.1, next, impulse / 0.1);
+            impulse = 0.0;
+            next += 0.1;
+        }
+    }
+    assert!(means.len() >= 15, "{means:?}");
+    // The drag is there as soon as the start's impulse has passed (measured: 70.4 N/m over
+    // 0.1-0.3 s against 59.3 over 1.0-1.5 s), when the body has moved half its length: not a
+    // wake that grows over the body lengths travelled.
+    let (early, late) = (
+        0.5 * (means[1] + means[2]),
+        means[10..15].iter().sum::<f64>() / 5.0,
+    );
+    assert!(
+        early > 0.5 * late,
+        "{early:.1} against {late:.1}: {means:?}"
+    );
 }
 
 /// A cylinder of diameter 0.1 m towed at 0.5 m/s at Re = U D / nu = 20 (water 2.5 Pa s, the
