@@ -91,6 +91,15 @@
 //! drag is not carried by a wake that grows with the distance travelled: it is a property of
 //! the discrete flow near the body from the first tenths of a second.
 //!
+//! A surface smoother at the particle scale does not lower it either
+//! ([`towed_drag_with_finer_body_particles`]: the ellipse made of particles 2 and 4 times
+//! finer than the fluid's, N/m, body / backstop): 55.8 / 24.4 with the builder's particles;
+//! 86.9 / 76.1 and 85.0 / 65.5 with the finer ones; 83.3 / 65.7 and 75.2 / 64.6 with the
+//! backstop's strength divided by 4 and 16. The finer particles lie nearer the outline, and
+//! the backstop's range (0.75 dp from a particle's centre) then reaches farther into the
+//! water: the backstop carries most of the push, and the drag rises. So this does not tell
+//! whether a smooth surface with a backstop of its own range would take less.
+//!
 //! And against the spacing (the Galilean pair's 2.5 m tank, 0.6-1.0 s): 53.4, 41.8 and
 //! 37.0 N/m at 0.02, 0.01 and 0.005 m (4, 8 and 16 spacings across the body).
 //!
@@ -164,6 +173,9 @@ struct Towed {
     /// The body starts by the language's law (a0 2 m/s2 to U, ln cosh) instead of at U at
     /// once (towed bodies only).
     smooth_start: bool,
+    /// The body's particles fill the outline on a lattice this many times finer than the
+    /// fluid's ([`refine_shell`]; 1: the builder's shell).
+    refine: usize,
 }
 
 impl Towed {
@@ -174,7 +186,13 @@ impl Towed {
             fitted: false,
             water: 0.4,
             smooth_start: false,
+            refine: 1,
         }
+    }
+
+    /// The same body made of particles `refine` times finer than the fluid's.
+    fn refined(self, refine: usize) -> Self {
+        Towed { refine, ..self }
     }
 
     /// The same body under `water` m of water.
@@ -247,6 +265,82 @@ fn polygon(outline: Outline, x_mid: f64, lift: f64) -> String {
         .map(|(x, z)| format!("({x:.6}, {z:.6})"))
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+/// Replaces the (last and only) body's particles by the points of a square lattice of
+/// spacing `s` inside the polygon `pts`, each of mass rho0 s^2: the same body, its surface a
+/// staircase of steps s high and its particles s apart. For this test only.
+fn refine_shell<T: Real>(sim: &mut Simulation<T, 2>, pts: &[(f64, f64)], s: f64) {
+    let b = &sim.bodies[0];
+    assert!(
+        b.first + b.len() == sim.walls.len() && b.keel == 0,
+        "one body, last in the wall store, no keel"
+    );
+    let first = b.first;
+    let (_, v0, _) = b.particle(0);
+    let centre = b.state.centre;
+    let inside = |x: f64, z: f64| {
+        let mut odd = false;
+        for i in 0..pts.len() {
+            let (p, q) = (pts[i], pts[(i + 1) % pts.len()]);
+            if (p.1 > z) != (q.1 > z) && x < p.0 + (z - p.1) / (q.1 - p.1) * (q.0 - p.0) {
+                odd = !odd;
+            }
+        }
+        odd
+    };
+    let lo = pts.iter().fold((f64::INFINITY, f64::INFINITY), |m, p| {
+        (m.0.min(p.0), m.1.min(p.1))
+    });
+    let hi = pts
+        .iter()
+        .fold((f64::NEG_INFINITY, f64::NEG_INFINITY), |m, p| {
+            (m.0.max(p.0), m.1.max(p.1))
+        });
+    let mut points = Vec::new();
+    let (nx, nz) = (
+        ((hi.0 - lo.0) / s).ceil() as usize,
+        ((hi.1 - lo.1) / s).ceil() as usize,
+    );
+    for i in 0..nx {
+        for k in 0..nz {
+            let (x, z) = (lo.0 + (i as f64 + 0.5) * s, lo.1 + (k as f64 + 0.5) * s);
+            if inside(x, z) {
+                points.push((x, z));
+            }
+        }
+    }
+    let rho0 = sim.params.rho0[0].to_f64();
+    let w = &mut sim.walls;
+    for v in [
+        &mut w.pos,
+        &mut w.vel,
+        &mut w.acc,
+        &mut w.vel_visc,
+        &mut w.normal,
+    ] {
+        v.truncate(first);
+    }
+    for v in [&mut w.mass, &mut w.pres, &mut w.rho, &mut w.vol] {
+        v.truncate(first);
+    }
+    let vel = Vector::<T, 2>::new(T::of(v0[0]), T::of(v0[1]));
+    for &(x, z) in &points {
+        w.pos.push(Vector::<T, 2>::new(T::of(x), T::of(z)));
+        w.vel.push(vel);
+        w.acc.push(Vector::zeros());
+        w.vel_visc.push(vel);
+        w.normal.push(Vector::zeros());
+        w.mass.push(T::of(rho0 * s * s));
+        w.pres.push(T::zero());
+        w.rho.push(T::of(rho0));
+        w.vol.push(T::of(s * s));
+    }
+    sim.bodies[0].local = points
+        .iter()
+        .map(|&(x, z)| nalgebra::Vector3::new(x - centre[0], z - centre[1], 0.0))
+        .collect();
+    sim.forget_candidates();
 }
 
 /// A body-fitted shell, for this test only: every shell particle of the body moves off the
@@ -434,6 +528,7 @@ fn drag<T: Real>(
         fitted,
         water,
         smooth_start,
+        refine,
     } = body;
     let speed = match (towed, smooth_start) {
         (true, true) => None,
@@ -444,6 +539,13 @@ fn drag<T: Real>(
         build::<T, 2>(&scene(dp, (outline, lift, water), length, speed, extra)).expect("builds");
     if fitted {
         fit_shell(&mut sim, &outline_points(outline, 1.0, lift), dp);
+    }
+    if refine > 1 {
+        refine_shell(
+            &mut sim,
+            &outline_points(outline, 1.0, lift),
+            dp / refine as f64,
+        );
     }
     if !towed {
         for v in sim.fluid.vel.iter_mut() {
@@ -492,9 +594,14 @@ fn drag<T: Real>(
         ambient: ambient / samples.max(1) as f64,
     };
     eprintln!(
-        "| {outline:?} {lift} m above the bed under {water} m, {}{}{} | {} | {dp} m | {extra} | {:.1} | {:.1} | {:.1} | {:.1} | {:.0} s |",
+        "| {outline:?} {lift} m above the bed under {water} m, {}{}{}{} | {} | {dp} m | {extra} | {:.1} | {:.1} | {:.1} | {:.1} | {:.0} s |",
         if towed { "towed" } else { "held, water at -U" },
         if fitted { ", fitted shell" } else { "" },
+        if refine > 1 {
+            format!(", particles {refine} times finer")
+        } else {
+            String::new()
+        },
         if smooth_start { ", smooth start" } else { "" },
         T::NAME,
         d.body,
@@ -679,6 +786,33 @@ fn towed_drag_history() {
         early > 0.5 * late,
         "{early:.1} against {late:.1}: {means:?}"
     );
+}
+
+/// The drag against the fineness of the body's particles: the ellipse b by T made of the
+/// builder's particles, and of particles 2 and 4 times finer than the fluid's
+/// ([`refine_shell`]), with the backstop as bundled and with its strength divided by the
+/// number of body particles per fluid one (4 and 16), so that its sum over the body is the
+/// same.
+#[test]
+#[ignore = "for the note: the drag against the body's particles (about 3 minutes on two cores)"]
+fn towed_drag_with_finer_body_particles() {
+    let setup = (4.0, [1.0, 1.5]);
+    let ellipse = Towed::lattice(Outline::Ellipse, 0.1);
+    let base = drag::<f64>(0.02, ellipse, true, setup, "");
+    // The bundled strength here, max_speed^2 (about 7.8 m2/s2).
+    let bundled = 7.8;
+    for k in [2, 4] {
+        let scaled = format!(
+            "set wall_repulsion {} m/s * 1 m/s",
+            bundled / (k * k) as f64
+        );
+        for extra in [String::new(), scaled] {
+            let d = drag::<f64>(0.02, ellipse.refined(k), true, setup, &extra);
+            // A surface smooth at a quarter of the spacing does not bring the drag down
+            // (measured: up by 35-56%, most of it the backstop's).
+            assert!(d.body > 0.9 * base.body, "{d:?} against {base:?}");
+        }
+    }
 }
 
 /// A cylinder of diameter 0.1 m towed at 0.5 m/s at Re = U D / nu = 20 (water 2.5 Pa s, the
