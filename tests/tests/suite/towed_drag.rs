@@ -91,6 +91,23 @@
 //! drag is not carried by a wake that grows with the distance travelled: it is a property of
 //! the discrete flow near the body from the first tenths of a second.
 //!
+//! The backstop's range takes a fifth of it ([`towed_drag_against_backstop_range`]: the
+//! Galilean pair's mound, towed / held, N/m, with the backstop's share of the towed drag):
+//!
+//! | backstop range r0 | towed | held | backstop |
+//! |---|---|---|---|
+//! | 0.75 dp (as built) | 53.4 | 53.1 | 26.9 |
+//! | 0.5 dp | 48.4 | 44.0 | 1.9 |
+//! | 0.25 dp | 41.9 | 40.3 | 0.9 |
+//!
+//! The ellipse towed from rest ([`towed_drag_history`]'s run, mean over 1.0-1.5 s; probes,
+//! not kept) takes 59.3 as built, 47.7 at 0.5 dp, 44.4 at 0.25 dp and 46.7 with the range
+//! at 0.001 dp, no backstop in effect. So the water does come within 0.5-0.75 dp of the
+//! body's particles, where the backstop throws it back, and that costs 9-25% of the drag;
+//! a weaker backstop (the first table) does not win it back, a shorter one does. About four
+//! fifths stay with no backstop at all. The range is the same for every wall here, and it
+//! guards the static walls too; what a shorter one costs there is not measured.
+//!
 //! A surface smoother at the particle scale does not lower it either
 //! ([`towed_drag_with_finer_body_particles`]: the ellipse made of particles 2 and 4 times
 //! finer than the fluid's, N/m, body / backstop): 55.8 / 24.4 with the builder's particles;
@@ -105,7 +122,7 @@
 //!
 //! So the moving body's coupling is not where the drag comes from: towed and held agree to
 //! 2%, and neither a weaker backstop (more particles come within its range and it carries
-//! the same push: it transmits the front's pressure, it does not add to it), the artificial
+//! the same push; its range, though, does add to it: above), the artificial
 //! viscosity, shifting, the density diffusion, the sound speed, the depth nor a smooth
 //! start changes it by more than 8% (a longer kernel raises it by 16%, and the Riemann
 //! scheme's dissipation under compression by 13% on the mound and 17% on the ellipse). The
@@ -176,6 +193,8 @@ struct Towed {
     /// The body's particles fill the outline on a lattice this many times finer than the
     /// fluid's ([`refine_shell`]; 1: the builder's shell).
     refine: usize,
+    /// The backstop's range r0 in spacings, for every wall (None: as built, 0.75).
+    backstop_range: Option<f64>,
 }
 
 impl Towed {
@@ -187,6 +206,15 @@ impl Towed {
             water: 0.4,
             smooth_start: false,
             refine: 1,
+            backstop_range: None,
+        }
+    }
+
+    /// The same body with the backstop's range at `r0` spacings.
+    fn with_backstop_range(self, r0: f64) -> Self {
+        Towed {
+            backstop_range: Some(r0),
+            ..self
         }
     }
 
@@ -529,6 +557,7 @@ fn drag<T: Real>(
         water,
         smooth_start,
         refine,
+        backstop_range,
     } = body;
     let speed = match (towed, smooth_start) {
         (true, true) => None,
@@ -539,6 +568,9 @@ fn drag<T: Real>(
         build::<T, 2>(&scene(dp, (outline, lift, water), length, speed, extra)).expect("builds");
     if fitted {
         fit_shell(&mut sim, &outline_points(outline, 1.0, lift), dp);
+    }
+    if let Some(r0) = backstop_range {
+        sim.params.repulsion_range = T::of(r0 * dp);
     }
     if refine > 1 {
         refine_shell(
@@ -594,7 +626,7 @@ fn drag<T: Real>(
         ambient: ambient / samples.max(1) as f64,
     };
     eprintln!(
-        "| {outline:?} {lift} m above the bed under {water} m, {}{}{}{} | {} | {dp} m | {extra} | {:.1} | {:.1} | {:.1} | {:.1} | {:.0} s |",
+        "| {outline:?} {lift} m above the bed under {water} m, {}{}{}{}{} | {} | {dp} m | {extra} | {:.1} | {:.1} | {:.1} | {:.1} | {:.0} s |",
         if towed { "towed" } else { "held, water at -U" },
         if fitted { ", fitted shell" } else { "" },
         if refine > 1 {
@@ -602,6 +634,7 @@ fn drag<T: Real>(
         } else {
             String::new()
         },
+        backstop_range.map_or(String::new(), |r| format!(", backstop range {r} dp")),
         if smooth_start { ", smooth start" } else { "" },
         T::NAME,
         d.body,
@@ -811,6 +844,29 @@ fn towed_drag_with_finer_body_particles() {
             // A surface smooth at a quarter of the spacing does not bring the drag down
             // (measured: up by 35-56%, most of it the backstop's).
             assert!(d.body > 0.9 * base.body, "{d:?} against {base:?}");
+        }
+    }
+}
+
+/// The drag against the backstop's range: the mound of the Galilean pair (its tank and
+/// window), towed and held, with the backstop reaching 0.75 dp (as built), 0.5 dp and
+/// 0.25 dp from every wall particle's centre.
+#[test]
+#[ignore = "for the note: the drag against the backstop's range (about 2 minutes on two cores)"]
+fn towed_drag_against_backstop_range() {
+    let setup = (2.5, [0.6, 1.0]);
+    let mound = Towed::lattice(Outline::Mound, 0.1);
+    let pair = |r0: f64| {
+        let body = mound.with_backstop_range(r0);
+        [true, false].map(|towed| drag::<f64>(0.02, body, towed, setup, "").body)
+    };
+    let bundled = pair(0.75);
+    for r0 in [0.5, 0.25] {
+        let shorter = pair(r0);
+        // A shorter reach lowers the drag, towed and held alike (measured at 0.5 dp: by 9%
+        // and 17%), and the backstop then carries almost none of it.
+        for (s, b) in shorter.iter().zip(&bundled) {
+            assert!(s < b, "{shorter:?} against {bundled:?}");
         }
     }
 }
