@@ -120,7 +120,16 @@ impl Outcome {
 /// Runs the case and compares it with its record; None (the test is skipped) when the data
 /// folder lacks the record.
 fn run_case<T: Real>(case: u32, free: bool, spacing: Option<f64>, until: f64) -> Option<Outcome> {
-    run_case_in::<T>(case, free, spacing, until, None)
+    run_case_in::<T>(case, free, spacing, until, Tank::default())
+}
+
+/// Changes to the scene's tank and walls for one run.
+#[derive(Clone, Copy, Debug, Default)]
+struct Tank {
+    /// The far wall moved to this x (m).
+    x_max: Option<f64>,
+    /// The walls' repulsive backstop reaching this many spacings (the built one: 0.75).
+    backstop_range: Option<f64>,
 }
 
 /// `run_case` with the tank cut at `x_max` (m) when given: its far wall moved there.
@@ -129,14 +138,17 @@ fn run_case_in<T: Real>(
     free: bool,
     spacing: Option<f64>,
     until: f64,
-    x_max: Option<f64>,
+    tank: Tank,
 ) -> Option<Outcome> {
     let lab = enet_grilli_record(&format!("enet_grilli_2007_d{case}mm__nhwave.dat"))?;
     let mut scene = scene(case, free, spacing);
-    if let Some(x) = x_max {
+    if let Some(x) = tank.x_max {
         scene.domain.max[0] = x;
     }
     let mut sim = build::<T, 3>(&scene).expect("builds");
+    if let Some(r0) = tank.backstop_range {
+        sim.params.repulsion_range = T::of(r0 * scene.spacing);
+    }
     let clock = std::time::Instant::now();
     let (mut t, dt) = (0.0, 0.01);
     let mut times = vec![0.0];
@@ -219,7 +231,16 @@ pub(super) const CUT: f64 = 2.3;
 /// still water at the gauges the first wave has not reached.
 fn start<T: Real>(spacing: Option<f64>) {
     let until = 0.25;
-    let Some(o) = run_case_in::<T>(120, false, spacing, until, Some(CUT)) else {
+    let Some(o) = run_case_in::<T>(
+        120,
+        false,
+        spacing,
+        until,
+        Tank {
+            x_max: Some(CUT),
+            ..Tank::default()
+        },
+    ) else {
         return;
     };
     let law = slidewave_core::motion::SlideLaw {
@@ -375,6 +396,74 @@ fn d120_free_coarse_f64() {
         o.at_2s
     );
     agrees(&o);
+}
+
+/// The free d120 run at 0.03 m with the walls' backstop reaching 0.25 dp in place of 0.75 dp:
+/// in the towing tank that took a fifth off the drag (`towed_drag`). Against the same run with
+/// the built backstop (`d120_free_coarse_f64`'s reason) and the laboratory.
+///
+/// Measured (f64, the whole tank, 92,962 particles, 7,605 steps, 1,914 s on two cores beside
+/// another run; build of 8315644 with the range set after the build):
+///
+/// | | backstop 0.25 dp | built (0.75 dp) | laboratory / law |
+/// |---|---|---|---|
+/// | displacement at 1 s | 0.613 m (+16%) | 0.508 m (-3.8%) | 0.528 m |
+/// | displacement at 2 s | 2.213 m (+17.7%) | 1.454 m (-22.7%) | 1.880 m |
+/// | speed at 2 s | 1.96 m/s | 1.03 m/s | 1.47 m/s (law) |
+/// | gauge 1: Pearson / NRMSE | 0.929 / 0.243 | 0.789 / 0.413 | |
+/// | gauge 2 | 0.971 / 0.084 | 0.827 / 0.144 | |
+/// | gauge 4 | 0.981 / 0.141 | 0.807 / 0.218 | |
+/// | the gauges' lead (negative: late) | -0.034, +0.028, +0.014 s | -0.07 to -0.11 s | |
+///
+/// With the shorter backstop the slide outruns the laboratory's (and the law's terminal
+/// 1.70 m/s), and the waves come on time: the lag of every run so far is gone. The range is
+/// set for every wall here: the bed, the symmetry plane and the slide's keel (repulsion only)
+/// reach 0.25 dp too, so this does not tell which of them makes the difference.
+#[test]
+#[ignore = "for the note: the free d120 run at 0.03 m with a shorter backstop (16 min on two cores)"]
+fn d120_free_coarse_short_backstop_f64() {
+    let tank = Tank {
+        backstop_range: Some(0.25),
+        ..Tank::default()
+    };
+    let Some(o) = run_case_in::<f64>(120, true, None, 2.0, tank) else {
+        return;
+    };
+    let speed = (o.displacement_at(2.0) - o.displacement_at(1.98)) / 0.02;
+    println!("speed at 2 s {speed:.3} m/s");
+    // Farther than with the built backstop (1.454 m at 2 s, build of f9b80ed).
+    assert!(o.at_2s[0] > 1.454, "{:?}", o.at_2s);
+}
+
+/// The d120 law run at 0.03 m in the tank cut at 2.3 m to 1.2 s, with the walls' backstop as
+/// built (0.75 dp) and reaching 0.25 dp: does the slide's motion by the law lag less with the
+/// shorter one? Gauges 1 and 2 (gauge 2 over the first 1.2 s only).
+#[test]
+#[ignore = "for the note: the law run's start against the backstop's range (about 10 minutes on two cores)"]
+fn d120_law_start_against_backstop_range() {
+    let run = |r0: Option<f64>| {
+        let tank = Tank {
+            x_max: Some(CUT),
+            backstop_range: r0,
+        };
+        run_case_in::<f64>(120, false, None, 1.2, tank)
+    };
+    let (Some(built), Some(short)) = (run(None), run(Some(0.25))) else {
+        return;
+    };
+    let lead = |o: &Outcome| {
+        o.gauges[0]
+            .as_ref()
+            .map(|c| c.lead)
+            .expect("gauge 1's record")
+    };
+    // The slide's motion is the same in both: only the water's response differs.
+    assert!(
+        lead(&short).abs() < lead(&built).abs(),
+        "gauge 1 lead {:.3} s (0.25 dp) against {:.3} s (built)",
+        lead(&short),
+        lead(&built)
+    );
 }
 
 /// The free d120 run at 0.02 m against the targets for a free slide: its displacement at 1 s
