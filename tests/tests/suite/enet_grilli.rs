@@ -436,8 +436,22 @@ fn d120_free_coarse_short_backstop_f64() {
 }
 
 /// The d120 law run at 0.03 m in the tank cut at 2.3 m to 1.2 s, with the walls' backstop as
-/// built (0.75 dp) and reaching 0.25 dp: does the slide's motion by the law lag less with the
-/// shorter one? Gauges 1 and 2 (gauge 2 over the first 1.2 s only).
+/// built (0.75 dp) and reaching 0.25 dp: with the slide's motion the same in both, does the
+/// water's response lag less with the shorter one?
+///
+/// Measured (f64, 55,540 particles, 3,835 steps, about 8 minutes each beside other runs;
+/// Pearson / NRMSE / lead over 0-1.2 s, crest and trough in mm, lab in brackets):
+///
+/// | gauge | built (0.75 dp) | backstop 0.25 dp |
+/// |---|---|---|
+/// | 1 | 0.716 / 0.542 / -0.122 s; +2.78 / -8.65 (+0.59 / -5.12) | 0.824 / 0.364 / -0.078 s; +2.54 / -7.62 |
+/// | 2 | 0.746 / 0.253 / -0.068 s | 0.907 / 0.146 / -0.038 s |
+/// | 4 | 0.983 / 1.064 / -0.086 s | 0.988 / 0.748 / -0.034 s |
+///
+/// So the backstop's range makes a part of the lag and of the excess even where the slide
+/// moves by the law: the water's response to the same motion comes 0.03-0.05 s sooner and
+/// smaller with the shorter one. (Gauge 4's NRMSE over this window is large because its
+/// record hardly moves before 1.2 s: -0.13 to +1.70 mm.)
 #[test]
 #[ignore = "for the note: the law run's start against the backstop's range (about 10 minutes on two cores)"]
 fn d120_law_start_against_backstop_range() {
