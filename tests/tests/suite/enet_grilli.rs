@@ -55,6 +55,14 @@
 //!   gauges 1-4, against 0.058, 0.092, 0.092 and 0.104 s), and its waves grow (gauge 2's
 //!   trough -7.24 mm against -6.39, lab -4.70).
 //!
+//! What it does come from, in part: the walls' repulsive backstop, which throws back water
+//! that comes within 0.75 dp of a wall or body particle. With its range set to 0.25 dp for
+//! every wall, the law run's start in the cut tank lags 0.03-0.05 s less at gauges 1, 2 and 4
+//! (`d120_law_start_against_backstop_range`), and the free d120 slide at 0.03 m goes 18% too
+//! far instead of 23% too short, its gauges on time to 0.034 s with Pearson 0.93-0.98
+//! (`d120_free_coarse_short_backstop_f64`). Which walls' backstop matters (bed, symmetry
+//! plane, the slide's shell or its keel) is not yet known.
+//!
 //! In both 2 s runs the leading crest, the water pushed ahead of the slide, is too high: at
 //! gauge 2 3.98 mm (1.5 dp) and 4.45 mm (2 dp) at 0.9 s against the lab's 1.85 mm, at gauge 4
 //! 4.51 and 4.89 mm against 1.70 mm. And gauge 1's trough ends late: it is back to still
