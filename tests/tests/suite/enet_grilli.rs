@@ -516,8 +516,11 @@ fn d120_law_start_against_backstop_range() {
 /// (`slidewave_core::bodies::StillWater`). At 0.02 m the kernel sum had given the slide at
 /// rest 16.5% less than its buoyancy's share along the slope, so this run's drive was 12% too
 /// large: that is its fast start (1.456 m/s2 over 0.01-0.1 s; with the fix 1.307, the ideal
-/// flow's 1.330: `slide_added_mass`). With the fix the run should fall further behind the
-/// laboratory's; it has not been run again.
+/// flow's 1.330: `slide_added_mass`). With the fix the run falls further behind the
+/// laboratory's: run again with it (build of 8315644) and stopped at 1.498 s for other work,
+/// it had moved 0.026, 0.209, 0.513, 0.694 and 0.887 m at 0.2, 0.6, 1.0, 1.2 and 1.4 s
+/// (record 0.024, 0.196, 0.528, 0.750 and 1.004 m: -2.9% at 1 s, -11.7% at 1.4 s), at
+/// 0.864 m/s at 1 s and 0.991 m/s at 1.4 s.
 #[test]
 #[ignore = "does not match yet (d120 free, 0.02 m, before the exact still-water drive: displacement 0.553 m at 1 s (lab 0.528), 1.565 m at 2 s (lab 1.880, -16.8%), speed 1.08 m/s at 2 s (law 1.47); gauge 1 NRMSE 0.284; 100 min on two cores)"]
 fn d120_free_fine_f64() {
