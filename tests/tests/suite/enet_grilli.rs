@@ -140,7 +140,7 @@ struct Tank {
     backstop_range: Option<f64>,
 }
 
-/// `run_case` with the tank cut at `x_max` (m) when given: its far wall moved there.
+/// `run_case` with the changes of `tank`: its far wall moved, its backstop's range set.
 fn run_case_in<T: Real>(
     case: u32,
     free: bool,
@@ -424,9 +424,10 @@ fn d120_free_coarse_f64() {
 /// | the gauges' lead (negative: late) | -0.034, +0.028, +0.014 s | -0.07 to -0.11 s | |
 ///
 /// With the shorter backstop the slide outruns the laboratory's (and the law's terminal
-/// 1.70 m/s), and the waves come on time: the lag of every run so far is gone. The range is
-/// set for every wall here: the bed, the symmetry plane and the slide's keel (repulsion only)
-/// reach 0.25 dp too, so this does not tell which of them makes the difference.
+/// 1.70 m/s), and the waves come on time to 0.034 s, where every run before lagged by 0.05
+/// to 0.14 s. The range is set for every wall here: the bed, the symmetry plane and the
+/// slide's keel (repulsion only) reach 0.25 dp too, so this does not tell which of them makes
+/// the difference.
 #[test]
 #[ignore = "for the note: the free d120 run at 0.03 m with a shorter backstop (16 min on two cores)"]
 fn d120_free_coarse_short_backstop_f64() {
