@@ -428,6 +428,12 @@ fn d120_free_coarse_f64() {
 /// to 0.14 s. The range is set for every wall here: the bed, the symmetry plane and the
 /// slide's keel (repulsion only) reach 0.25 dp too, so this does not tell which of them makes
 /// the difference.
+///
+/// The same run with the range at 0.5 dp (the test edited for one run, 1,076 s on two cores
+/// alone): 0.578 m at 1 s (+9.5%) and 1.946 m at 2 s (+3.5%), 1.62 m/s at 2 s (+9.9% on the
+/// law's 1.47); gauges 1, 2 and 4 at Pearson 0.893, 0.984, 0.966, NRMSE 0.302, 0.059, 0.139
+/// and leads -0.044, -0.002, -0.030 s. Between the two ranges the slide crosses the
+/// laboratory's motion.
 #[test]
 #[ignore = "for the note: the free d120 run at 0.03 m with a shorter backstop (16 min on two cores)"]
 fn d120_free_coarse_short_backstop_f64() {
