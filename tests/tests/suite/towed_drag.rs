@@ -259,14 +259,11 @@ fn outline_points(outline: Outline, x_mid: f64, lift: f64) -> Vec<(f64, f64)> {
                 pts.push((x_mid + x, lift + h.max(0.0)));
             }
         }
-        Outline::Ellipse => {
-            for i in 0..2 * n {
-                let th = std::f64::consts::PI * i as f64 / n as f64;
-                let (a, c) = (0.5 * B, 0.5 * T_SLIDE);
-                pts.push((x_mid + a * th.cos(), lift + c + c * th.sin()));
-            }
-        }
-        Outline::Oval { thickness } => {
+        Outline::Ellipse | Outline::Oval { .. } => {
+            let thickness = match outline {
+                Outline::Oval { thickness } => thickness,
+                _ => T_SLIDE,
+            };
             for i in 0..2 * n {
                 let th = std::f64::consts::PI * i as f64 / n as f64;
                 let (a, c) = (0.5 * B, 0.5 * thickness);
