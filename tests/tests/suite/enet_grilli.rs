@@ -123,6 +123,11 @@ impl Outcome {
     fn displacement_at(&self, t: f64) -> f64 {
         interpolate(&self.displacement.0, &self.displacement.1, t)
     }
+
+    /// The slide's speed at 2 s (m/s), over the last 0.02 s.
+    fn speed_at_2s(&self) -> f64 {
+        (self.displacement_at(2.0) - self.displacement_at(1.98)) / 0.02
+    }
 }
 
 /// Runs the case and compares it with its record; None (the test is skipped) when the data
@@ -444,7 +449,7 @@ fn d120_free_coarse_short_backstop_f64() {
     let Some(o) = run_case_in::<f64>(120, true, None, 2.0, tank) else {
         return;
     };
-    let speed = (o.displacement_at(2.0) - o.displacement_at(1.98)) / 0.02;
+    let speed = o.speed_at_2s();
     println!("speed at 2 s {speed:.3} m/s");
     // Farther than with the built backstop (1.454 m at 2 s, build of f9b80ed).
     assert!(o.at_2s[0] > 1.454, "{:?}", o.at_2s);
@@ -544,7 +549,7 @@ fn meets_the_free_targets(o: &Outcome) {
         a0: 1.12,
         u_t: 1.70,
     };
-    let speed = (o.displacement_at(2.0) - o.displacement_at(1.98)) / 0.02;
+    let speed = o.speed_at_2s();
     println!("speed at 2 s {speed:.3} m/s (law {:.3})", law.velocity(2.0));
     for at in [o.at_1s, o.at_2s] {
         assert!((at[0] / at[1] - 1.0).abs() < 0.07, "{at:?}");
