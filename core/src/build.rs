@@ -314,6 +314,14 @@ pub(crate) fn build_here<T: Real, const D: usize>(
             WallModel::Repulsive => dp,
             WallModel::Dummy => 0.75 * dp,
         }),
+        body_repulsion_range: T::of(match n.wall_model {
+            WallModel::Repulsive => dp,
+            WallModel::Dummy => 0.5 * dp,
+        }),
+        keel_repulsion_range: T::of(match n.wall_model {
+            WallModel::Repulsive => dp,
+            WallModel::Dummy => 0.75 * dp,
+        }),
         nu_max,
         dt_coef: [n.cfl, n.force_coef, n.viscous_coef],
         // A particle counts as lost once it is a spacing beyond the domain (past the centre of

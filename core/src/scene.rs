@@ -178,7 +178,8 @@ pub enum WallModel {
     /// Dummy particles (Adami, Hu & Adams 2012): wall pressure extrapolated from the fluid with
     /// the hydrostatic correction, walls in the density and pressure sums, no-slip by the
     /// extrapolated velocity 2 v_wall - v_fluid; the repulsion of Monaghan (1994) is kept as a
-    /// backstop with range 0.75 dp, so it acts only on a particle that is passing into the wall.
+    /// backstop with range 0.75 dp (0.5 dp from a rigid body's shell: `Params`), so it acts
+    /// only on a particle that is passing into the wall.
     #[default]
     Dummy,
 }

@@ -70,12 +70,29 @@ pub struct Params<T: Real, const D: usize> {
     pub alpha_c0_h: T,
     /// Wall repulsion strength D (m2/s2).
     pub repulsion: T,
-    /// Wall repulsion range r0 (m): dp for repulsive walls (Monaghan 1994); 0.75 dp for the
+    /// Wall repulsion range r0 (m) of static wall particles: dp for repulsive walls (Monaghan
+    /// 1994); 0.75 dp for the
     /// backstop of dummy walls, so that it only acts on a particle that has come a quarter
     /// spacing closer than the rest distance. (With r0 = dp the backstop switches on at the
     /// rest distance of fluid and wall, and a still column bounces on it: a measured 3% to
     /// 13% growing pressure oscillation over 3 s in the 3D tank.)
     pub repulsion_range: T,
+    /// The backstop's range r0 (m) from a rigid body's shell particles: dp for repulsive
+    /// walls, 0.5 dp with dummy walls. Shorter than a static wall's because the water beside
+    /// a moving body is disordered: in the flow past a towed body (0.02 m) 13.6% of the
+    /// water's particles within 0.1 m of it have a water neighbour nearer than 0.75 dp and
+    /// 0.3% one nearer than 0.5 dp (`towed_drag::towed_flow_separations`). A backstop at
+    /// 0.75 dp from the body then throws back water at separations the flow takes among its
+    /// own particles, and it made a fifth of a towed body's drag (53.4 N/m against 48.4 N/m
+    /// at 0.5 dp) and most of what held the free Enet & Grilli slide back (1.454 m at 2 s
+    /// against the laboratory's 1.880 m). The static walls' backstop does not enter that
+    /// drag (the bed's at 0.25 dp leaves it unchanged), so theirs stays at 0.75 dp.
+    pub body_repulsion_range: T,
+    /// The backstop's range r0 (m) from a rigid body's keel particles (those without mass,
+    /// which act by the backstop alone): as a static wall's, 0.75 dp with dummy walls. The
+    /// keel lifts the water on the bed in the body's path; its range does not move the free
+    /// Enet & Grilli slide (1.430 m at 2 s at 0.25 dp).
+    pub keel_repulsion_range: T,
     /// Largest kinematic viscosity (m2/s).
     pub nu_max: f64,
     /// dt coefficients: CFL, force, viscous.
@@ -717,6 +734,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             alpha_c0_h: self.params.alpha_c0_h,
             repulsion: self.params.repulsion,
             r0: self.params.repulsion_range,
+            r0_body: self.params.body_repulsion_range,
+            r0_keel: self.params.keel_repulsion_range,
+            first_body: self.bodies.first().map_or(self.walls.len(), |b| b.first),
             c0: self.params.eos.c0,
         };
         let mut acc = std::mem::take(&mut self.fluid.acc);
@@ -872,7 +892,8 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
         let consts = BodyForceConsts {
             eps2: T::of(s.params.resolution.eps2()),
             repulsion: s.params.repulsion,
-            r0: s.params.repulsion_range,
+            r0: s.params.body_repulsion_range,
+            r0_keel: s.params.keel_repulsion_range,
         };
         let gravity = Vector3::from_fn(|d, _| {
             if d < D {
@@ -896,7 +917,8 @@ impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K>
         let consts = BodyForceConsts {
             eps2: T::of(s.params.resolution.eps2()),
             repulsion: T::zero(),
-            r0: s.params.repulsion_range,
+            r0: s.params.body_repulsion_range,
+            r0_keel: s.params.keel_repulsion_range,
         };
         let loads = self.body_loads(s, &consts, true, false, false);
         for (b, (force, torque, _)) in s.bodies.iter_mut().zip(loads) {

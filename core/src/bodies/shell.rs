@@ -42,7 +42,8 @@ fn unit(v: &[f64]) -> Vector3<f64> {
 /// sloping bed the body's lowest particles are 0 to 1 spacing above the bed plane, and so are
 /// the fluid particles on the bed in its path. Where a body particle is the higher, it
 /// presses the fluid particle into the bed or through a face of the body's own lattice
-/// (0.71 dp from four particles, where the backstop of range 0.75 dp barely acts), and the
+/// (0.71 dp from four particles, where the backstop of range 0.75 dp barely acts and the
+/// shell's own, 0.5 dp, does not), and the
 /// fine Enet & Grilli run blew up on such particles at 0.34 s. The keel's particles lie under
 /// every fluid particle in the path and lift it instead. They act by the repulsive backstop
 /// only (the builder gives them no mass or volume), so the bed is not counted twice in the

@@ -18,8 +18,10 @@ pub struct BodyForceConsts<T: Real> {
     pub eps2: T,
     /// Repulsion strength D (m2/s2).
     pub repulsion: T,
-    /// Repulsion range r0 (m).
+    /// Repulsion range r0 (m) of shell particles.
     pub r0: T,
+    /// Repulsion range r0 (m) of keel particles (those without mass).
+    pub r0_keel: T,
 }
 
 /// Force (N; N/m in 2D) on each wall particle of `range` into `out` (one per particle), and
@@ -39,7 +41,7 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize, const LAMINAR: bool, const DUM
     out: &mut [[Vector<T, D>; 2]],
 ) {
     let fluid = inner.fluid;
-    let contact = ContactTerms {
+    let shell = ContactTerms {
         dummy: DUMMY,
         laminar: LAMINAR,
         eps2: c.eps2,
@@ -48,11 +50,20 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize, const LAMINAR: bool, const DUM
         // Body particles have no normal: the fluid feels the plain wall term from them.
         riemann_c0: None,
     };
+    let keel = ContactTerms {
+        r0: c.r0_keel,
+        ..shell
+    };
     out.par_iter_mut()
         .zip(range.into_par_iter())
         .with_min_len(MIN_CHUNK)
         .for_each(|(out, w)| {
             let xw = walls.pos[w];
+            let contact = if walls.mass[w] == T::zero() {
+                &keel
+            } else {
+                &shell
+            };
             let mut force = Vector::<T, D>::zeros();
             let mut still_force = Vector::<T, D>::zeros();
             let hydro = |z: T| match still {
@@ -80,7 +91,7 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize, const LAMINAR: bool, const DUM
                         approach: T::zero(),
                         has_normal: false,
                     };
-                    pair::wall_contact(&mut acc, &contact, &pair);
+                    pair::wall_contact(&mut acc, contact, &pair);
                     force -= acc * fluid.mass[a];
                     // The pairs the pressure term took (`wall_contact`'s condition).
                     if DUMMY && still.is_some() && pair.p_w >= T::zero() {

@@ -19,8 +19,14 @@ pub struct MomentumConsts<T: Real, const D: usize> {
     pub alpha_c0_h: T,
     /// Repulsion strength D (m2/s2).
     pub repulsion: T,
-    /// Repulsion range r0.
+    /// Repulsion range r0 of static wall particles.
     pub r0: T,
+    /// Repulsion range r0 of body shell particles.
+    pub r0_body: T,
+    /// Repulsion range r0 of body keel particles (those without mass).
+    pub r0_keel: T,
+    /// Index of the first body particle among the wall particles (static walls come first).
+    pub first_body: usize,
     /// Sound speed c0 (the Riemann interface pressure).
     pub c0: T,
 }
@@ -64,13 +70,21 @@ pub fn run<T: Real, const D: usize, const LAMINAR: u8, const SCHEME: u8, const D
     let (fluid, walls) = (inner.fluid, contact.walls);
     debug_assert_eq!(inner.pairs.len(), fluid.pos.len());
     let mu_sum = mu_sum::<T, LAMINAR>;
-    let terms = ContactTerms {
+    let static_terms = ContactTerms {
         dummy: DUMMY,
         laminar: LAMINAR > 0,
         eps2: c.eps2,
         strength: c.repulsion,
         r0: c.r0,
         riemann_c0: (SCHEME == RIEMANN).then_some(c.c0),
+    };
+    let body_terms = ContactTerms {
+        r0: c.r0_body,
+        ..static_terms
+    };
+    let keel_terms = ContactTerms {
+        r0: c.r0_keel,
+        ..static_terms
     };
     out.par_iter_mut()
         .enumerate()
@@ -155,7 +169,14 @@ pub fn run<T: Real, const D: usize, const LAMINAR: u8, const SCHEME: u8, const D
                     },
                     has_normal: SCHEME == RIEMANN && walls.normal[w].norm_squared() > T::zero(),
                 };
-                pair::wall_contact(&mut acc, &terms, &pair);
+                let terms = if w < c.first_body {
+                    &static_terms
+                } else if walls.mass[w] == T::zero() {
+                    &keel_terms
+                } else {
+                    &body_terms
+                };
+                pair::wall_contact(&mut acc, terms, &pair);
             }
             *out = acc;
         });
