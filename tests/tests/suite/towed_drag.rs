@@ -108,6 +108,16 @@
 //! fifths stay with no backstop at all. The range is the same for every wall here, and it
 //! guards the static walls too; what a shorter one costs there is not measured.
 //!
+//! Which walls' backstop it is ([`towed_drag_against_body_backstop_range`]): the body's
+//! own. Shortened from the bed alone, to 0.5 or 0.25 dp, the drag stays 53.4 / 53.1 to the
+//! digit; from the body alone it falls as from every wall. And why the body's can be
+//! shorter ([`towed_flow_separations`]): in this flow an eighth of the water near the body
+//! has a water neighbour nearer than 0.75 dp, and about 0.5% one nearer than 0.5 dp. So
+//! since this build the body's shell has its own backstop range, 0.5 dp
+//! (`Params::body_repulsion_range`), and the Galilean pair reads 48.4 / 44.0 N/m in f64
+//! (gap 10%) and 44.6 / 49.4 in f32 (10%), within its 12%. Every table of this doc before
+//! this paragraph was measured with the body's at 0.75 dp.
+//!
 //! A surface smoother at the particle scale does not lower it either
 //! ([`towed_drag_with_finer_body_particles`]: the ellipse made of particles 2 and 4 times
 //! finer than the fluid's, N/m, body / backstop): 55.8 / 24.4 with the builder's particles;
@@ -195,6 +205,9 @@ struct Towed {
     refine: usize,
     /// The backstop's range r0 in spacings, for every wall (None: as built, 0.75).
     backstop_range: Option<f64>,
+    /// The backstop's range r0 in spacings from the body's particles alone, set after
+    /// `backstop_range` (None: as that leaves it).
+    body_backstop_range: Option<f64>,
 }
 
 impl Towed {
@@ -207,6 +220,7 @@ impl Towed {
             smooth_start: false,
             refine: 1,
             backstop_range: None,
+            body_backstop_range: None,
         }
     }
 
@@ -214,6 +228,14 @@ impl Towed {
     fn with_backstop_range(self, r0: f64) -> Self {
         Towed {
             backstop_range: Some(r0),
+            ..self
+        }
+    }
+
+    /// The same body with the backstop's range from its own particles at `r0` spacings.
+    fn with_body_backstop_range(self, r0: f64) -> Self {
+        Towed {
+            body_backstop_range: Some(r0),
             ..self
         }
     }
@@ -489,7 +511,7 @@ fn for_each_body_pair<T: Real>(
 /// The backstop's force on the body along x (N/m): the reaction of the repulsion of every
 /// fluid particle within its range of a body particle.
 fn backstop<T: Real>(sim: &Simulation<T, 2>) -> f64 {
-    let (d, r0) = (sim.params.repulsion, sim.params.repulsion_range);
+    let (d, r0) = (sim.params.repulsion, sim.params.body_repulsion_range);
     let mut fx = 0.0;
     for_each_body_pair(sim, r0, |a, _, r, r2| {
         fx -= sim.fluid.mass[a].to_f64() * repulsion(d, r0, r, r2)[0].to_f64();
@@ -555,6 +577,7 @@ fn drag<T: Real>(
         smooth_start,
         refine,
         backstop_range,
+        body_backstop_range,
     } = body;
     let speed = match (towed, smooth_start) {
         (true, true) => None,
@@ -568,6 +591,11 @@ fn drag<T: Real>(
     }
     if let Some(r0) = backstop_range {
         sim.params.repulsion_range = T::of(r0 * dp);
+        sim.params.body_repulsion_range = T::of(r0 * dp);
+        sim.params.keel_repulsion_range = T::of(r0 * dp);
+    }
+    if let Some(r0) = body_backstop_range {
+        sim.params.body_repulsion_range = T::of(r0 * dp);
     }
     if refine > 1 {
         refine_shell(
@@ -645,7 +673,9 @@ fn drag<T: Real>(
 
 /// Coarse pair: dp 0.02 m, a 2.5 m tank, the window 0.6-1.0 s (the body has moved 0.5 to
 /// 0.85 m, past its start-up transient). Towed and held must take the same drag within 12%.
-/// Measured: 53.4 and 53.1 N/m in f64 (0.6%), 49.7 and 45.4 N/m in f32 (9.5%); the window's
+/// Measured with the shell's backstop at 0.5 dp: 48.4 and 44.0 N/m in f64 (10%), 44.6 and
+/// 49.4 in f32 (10%); at 0.75 dp (the build before): 53.4 and 53.1 N/m in f64 (0.6%), 49.7
+/// and 45.4 N/m in f32 (9.5%); the window's
 /// mean of a fluctuating force differs by 7% between the two precisions' towed runs, so the
 /// bound leaves room for that scatter and still fails a coupling that drags a moving body
 /// by a fifth more than a held one.
@@ -864,6 +894,41 @@ fn towed_drag_against_backstop_range() {
         // and 17%), and the backstop then carries almost none of it.
         for (s, b) in shorter.iter().zip(&bundled) {
             assert!(s < b, "{shorter:?} against {bundled:?}");
+        }
+    }
+}
+
+/// The drag with the backstop's range shortened from the body's particles alone and from the
+/// static walls (the bed) alone, against every wall's at 0.75 dp (the build before the
+/// body's own range): the Galilean pair's mound, towed and held.
+///
+/// Measured (f64, N/m, towed / held): 53.4 / 53.1 with every wall's at 0.75 dp; the body's
+/// alone at 0.5 dp 48.4 / 44.0 and at 0.25 dp 41.9 / 40.3, the same to the digit as every
+/// wall's; the bed's alone at either range 53.4 / 53.1, unchanged to the digit. The body's
+/// own backstop makes the whole of the backstop's part of the drag.
+#[test]
+#[ignore = "for the note: which walls' backstop makes the drag (about 2 minutes on two cores)"]
+fn towed_drag_against_body_backstop_range() {
+    let setup = (2.5, [0.6, 1.0]);
+    let mound = Towed::lattice(Outline::Mound, 0.1);
+    let pair =
+        |body: Towed| [true, false].map(|towed| drag::<f64>(0.02, body, towed, setup, "").body);
+    let reference = pair(mound.with_backstop_range(0.75));
+    for r0 in [0.5, 0.25] {
+        let body = pair(mound.with_backstop_range(0.75).with_body_backstop_range(r0));
+        let bed = pair(mound.with_backstop_range(r0).with_body_backstop_range(0.75));
+        println!(
+            "r0 {r0} dp: body's alone {body:?}, bed's alone {bed:?}, all 0.75 dp {reference:?}"
+        );
+        for k in 0..2 {
+            assert!(
+                body[k] < 0.95 * reference[k],
+                "{body:?} against {reference:?}"
+            );
+            assert!(
+                (bed[k] / reference[k] - 1.0).abs() < 0.01,
+                "{bed:?} against {reference:?}"
+            );
         }
     }
 }
@@ -1147,4 +1212,84 @@ fn the_drag_is_a_separated_wake() {
     assert!(over.0 > 1.1 && under.0 > 1.1, "{m:?}");
     assert!(behind.0 < 0.6 && behind.0 < ahead.0, "{m:?}");
     assert!(behind.1 < ahead.1, "{m:?}");
+}
+
+/// How close the water's particles come to each other and to the body's in the towed mound's
+/// flow (0.02 m, at U from rest, samples every 0.05 s over 0.6-1.0 s): for the water within
+/// 0.1 m of the body, the share of particles whose nearest water neighbour is nearer than
+/// 0.75 dp and 0.5 dp, and the share whose nearest body particle is. This is why the body's
+/// backstop reaches 0.5 dp (`Params::body_repulsion_range`): a backstop reaching 0.75 dp
+/// from the body fires at separations the flow takes among its own particles.
+///
+/// Measured (f64): with the body's backstop at 0.75 dp, 13.6% of the water has a water
+/// neighbour nearer than 0.75 dp and 0.28% one nearer than 0.5 dp (the nearest pair
+/// 0.265 dp); 0.38% has a body particle nearer than 0.75 dp, none nearer than 0.71 dp. At
+/// 0.5 dp: 12.5%, 0.56% (0.335 dp); 1.17% and none nearer than 0.506 dp. In f32 at 0.5 dp:
+/// 11.9%, 0.56% (0.080 dp); 1.50% and none nearer than 0.492 dp.
+fn towed_flow_separations<T: Real>() {
+    let dp = 0.02;
+    let mut sim =
+        build::<T, 2>(&scene(dp, (Outline::Mound, 0.1, 0.4), 2.5, Some(U), "")).expect("builds");
+    let mut next = 0.6;
+    let (mut n, mut ff75, mut ff50, mut fb75) = (0usize, 0usize, 0usize, 0usize);
+    let (mut min_ff, mut min_fb) = (f64::INFINITY, f64::INFINITY);
+    while sim.time < 1.0 - 1e-12 {
+        if let Err(e) = sim.step(next) {
+            panic!("the run stopped: {e}");
+        }
+        if sim.time + 1e-12 < next {
+            continue;
+        }
+        next += 0.05;
+        let b = &sim.bodies[0];
+        let body = b.first..b.first + b.len();
+        let (inner, _) = sim.pair_lists();
+        for a in 0..sim.fluid.pos.len() {
+            let x = sim.fluid.pos[a];
+            let near_body = body
+                .clone()
+                .map(|w| (x - sim.walls.pos[w]).norm().to_f64())
+                .fold(f64::INFINITY, f64::min);
+            if near_body > 0.1 {
+                continue;
+            }
+            n += 1;
+            let nf = inner
+                .of(a)
+                .iter()
+                .map(|p| p.dist.to_f64())
+                .fold(f64::INFINITY, f64::min);
+            min_ff = min_ff.min(nf);
+            min_fb = min_fb.min(near_body);
+            ff75 += usize::from(nf < 0.75 * dp);
+            ff50 += usize::from(nf < 0.5 * dp);
+            fb75 += usize::from(near_body < 0.75 * dp);
+        }
+    }
+    let share = |k: usize| k as f64 / n as f64;
+    println!(
+        "{} {n} samples: nearest water < 0.75 dp {:.4}, < 0.5 dp {:.4} (min {:.3} dp); \
+         nearest body particle < 0.75 dp {:.4} (min {:.3} dp)",
+        T::NAME,
+        share(ff75),
+        share(ff50),
+        min_ff / dp,
+        share(fb75),
+        min_fb / dp
+    );
+    // The flow's own particles come within 0.75 dp of one another often and within 0.5 dp
+    // rarely; none comes through the body's backstop.
+    assert!(share(ff75) > 0.05, "{}", share(ff75));
+    assert!(share(ff50) < 0.02, "{}", share(ff50));
+    assert!(min_fb > 0.45 * dp, "{}", min_fb / dp);
+}
+
+#[test]
+fn towed_flow_separations_f64() {
+    towed_flow_separations::<f64>();
+}
+
+#[test]
+fn towed_flow_separations_f32() {
+    towed_flow_separations::<f32>();
 }
