@@ -23,9 +23,11 @@
 //! validated case (Pearson >= 0.8 and NRMSE <= 0.25 at every gauge with a record); their
 //! reasons give the gaps measured with the slide's keel.
 //! Each comparison also prints the simulated series' lead on the record (negative: it lags)
-//! and the Pearson and NRMSE with that lead taken out (`compare_wave`). The d120 law runs lag
+//! and the Pearson and NRMSE with that lead taken out (`compare_wave`). With every wall's
+//! backstop at 0.75 dp (the builds before the shell's own range; the 2 s law runs are not
+//! yet measured with it) the d120 law runs lag
 //! by 0.06 to 0.13 s, the d189 law run by 0.07 to 0.14 s and the d120 free run by 0.07 to
-//! 0.11 s at 0.03 m and by 0.00 to 0.04 s at 0.02 m, where its slide runs ahead of the
+//! 0.11 s at 0.03 m (0.008 to 0.066 s with the shell's at 0.5 dp) and by 0.00 to 0.04 s at 0.02 m, where its slide runs ahead of the
 //! laboratory's early on (`d120_free_fine_f64`). The d189 free run at 0.02 m, with the exact
 //! still-water drive, lags by 0.04 to 0.05 s at gauges 1 and 2 and by 0.10 to 0.11 s at
 //! gauges 3 and 4, as the law run does there (`d189_free_fine_f64`).
@@ -56,12 +58,17 @@
 //!   trough -7.24 mm against -6.39, lab -4.70).
 //!
 //! What it does come from, in part: the walls' repulsive backstop, which throws back water
-//! that comes within 0.75 dp of a wall or body particle. With its range set to 0.25 dp for
-//! every wall, the law run's start in the cut tank lags 0.03-0.05 s less at gauges 1, 2 and 4
-//! (`d120_law_start_against_backstop_range`), and the free d120 slide at 0.03 m goes 18% too
-//! far instead of 23% too short, its gauges on time to 0.034 s with Pearson 0.93-0.98
-//! (`d120_free_coarse_short_backstop_f64`). Which walls' backstop matters (bed, symmetry
-//! plane, the slide's shell or its keel) is not yet known.
+//! that comes within its range of a wall or body particle. With its range set to 0.25 dp
+//! for every wall (0.75 dp until this build), the law run's start in the cut tank lags
+//! 0.03-0.05 s less at gauges 1, 2 and 4 (`d120_law_start_against_backstop_range`), and the
+//! free d120 slide at 0.03 m goes 18% too far instead of 23% too short, its gauges on time to
+//! 0.034 s (`d120_free_coarse_short_backstop_f64`). Of the walls, the slide's shell makes
+//! almost all of it; its keel's and the static walls' ranges hardly matter
+//! (`d120_free_coarse_short_body_backstop_f64` and the two tests after it). So the shell's
+//! backstop now reaches 0.5 dp (`Params::body_repulsion_range`, and `towed_drag` for why that
+//! range), the others' 0.75 dp: the free d120 slide at 0.03 m is at 0.578 m at 1 s (+9.5%)
+//! and 1.871 m at 2 s (-0.5%), and its gauges lag by 0.008 to 0.066 s
+//! (`d120_free_coarse_f64`'s reason).
 //!
 //! In both 2 s runs the leading crest, the water pushed ahead of the slide, is too high: at
 //! gauge 2 3.98 mm (1.5 dp) and 4.45 mm (2 dp) at 0.9 s against the lab's 1.85 mm, at gauge 4
@@ -136,6 +143,27 @@ fn run_case<T: Real>(case: u32, free: bool, spacing: Option<f64>, until: f64) ->
     run_case_in::<T>(case, free, spacing, until, Tank::default())
 }
 
+/// The water particles more than half a spacing inside the slide's shape along every axis
+/// (carried back to the slide's start): water that went through the shell's outer layer.
+fn water_inside_slide<T: Real>(sim: &slidewave_core::Simulation<T, 3>, scene: &Scene) -> usize {
+    let (b, shape) = (&sim.bodies[0].state, &scene.bodies[0].shape);
+    let half = 0.5 * scene.spacing;
+    sim.fluid
+        .pos
+        .iter()
+        .filter(|x| {
+            let x = nalgebra::Vector3::new(x[0].to_f64(), x[1].to_f64(), x[2].to_f64());
+            let p = b.start + b.rotation.transpose() * (x - b.centre);
+            let inside = |q: nalgebra::Vector3<f64>| shape.contains(&[q[0], q[1], q[2]]);
+            inside(p)
+                && (0..3).all(|d| {
+                    let e = nalgebra::Vector3::from_fn(|i, _| if i == d { half } else { 0.0 });
+                    inside(p + e) && inside(p - e)
+                })
+        })
+        .count()
+}
+
 /// Changes to the scene's tank and walls for one run.
 #[derive(Clone, Copy, Debug, Default)]
 struct Tank {
@@ -143,6 +171,10 @@ struct Tank {
     x_max: Option<f64>,
     /// The walls' repulsive backstop reaching this many spacings (the built one: 0.75).
     backstop_range: Option<f64>,
+    /// The slide's shell's backstop reaching this many spacings, set after `backstop_range`.
+    body_backstop_range: Option<f64>,
+    /// The slide's keel's backstop reaching this many spacings, set after `backstop_range`.
+    keel_backstop_range: Option<f64>,
 }
 
 /// `run_case` with the changes of `tank`: its far wall moved, its backstop's range set.
@@ -161,6 +193,14 @@ fn run_case_in<T: Real>(
     let mut sim = build::<T, 3>(&scene).expect("builds");
     if let Some(r0) = tank.backstop_range {
         sim.params.repulsion_range = T::of(r0 * scene.spacing);
+        sim.params.body_repulsion_range = T::of(r0 * scene.spacing);
+        sim.params.keel_repulsion_range = T::of(r0 * scene.spacing);
+    }
+    if let Some(r0) = tank.keel_backstop_range {
+        sim.params.keel_repulsion_range = T::of(r0 * scene.spacing);
+    }
+    if let Some(r0) = tank.body_backstop_range {
+        sim.params.body_repulsion_range = T::of(r0 * scene.spacing);
     }
     let clock = std::time::Instant::now();
     let (mut t, dt) = (0.0, 0.01);
@@ -171,9 +211,11 @@ fn run_case_in<T: Real>(
         .map(|g| vec![surface_elevation(&sim, g)])
         .collect();
     let mut disp = vec![0.0];
+    let mut inside = 0;
     while t < until - 1e-9 {
         t += dt;
         advance(&mut sim, t, 2);
+        inside = inside.max(water_inside_slide(&sim, &scene));
         times.push(sim.time);
         for (k, g) in spots.iter().enumerate() {
             eta[k].push(surface_elevation(&sim, g));
@@ -203,7 +245,7 @@ fn run_case_in<T: Real>(
     };
     println!(
         "d{case} {} {} spacing {} m to {until} s: {} particles, {} steps, {:.0} s; slide displacement at 1 s {:.3} m (lab {:.3}), \
-         at 2 s {:.3} m (lab {:.3}), largest gap {:.3} m",
+         at 2 s {:.3} m (lab {:.3}), largest gap {:.3} m; {} excluded, at most {inside} water particles inside the slide",
         if free { "free" } else { "law" },
         T::NAME,
         scene.spacing,
@@ -214,7 +256,8 @@ fn run_case_in<T: Real>(
         o.at_1s[1],
         o.at_2s[0],
         o.at_2s[1],
-        o.displacement_gap
+        o.displacement_gap,
+        sim.exclusions.total()
     );
     // One markdown row per gauge, as the enet_grilli_table example prints a CLI run's.
     let label = format!(
@@ -397,11 +440,12 @@ fn d120_law_coarse_f32() {
 }
 
 #[test]
-#[ignore = "does not match yet (d120 free, 0.03 m, build of f9b80ed: slide at 0.508 m at 1 s (lab 0.528, -3.8%) and 1.454 m at 2 s (lab 1.880, -22.7%), speed 1.03 m/s at 2 s (law 1.47); Pearson 0.789, 0.827, 0.807; NRMSE 0.413, 0.144, 0.218; gauges lag by 0.07 to 0.11 s; 16 min on two cores)"]
+#[ignore = "does not match yet (d120 free, 0.03 m, the shell's backstop at 0.5 dp: slide at 0.578 m at 1 s (lab 0.528, +9.5%) and 1.871 m at 2 s (lab 1.880, -0.5%); Pearson 0.865, 0.982, 0.958; NRMSE 0.324, 0.063, 0.145; gauges lag by 0.008 to 0.066 s; 23 min on two cores alone, 34 beside another run)"]
 fn d120_free_coarse_f64() {
     let Some(o) = run_case::<f64>(120, true, None, 2.0) else {
         return;
     };
+    println!("speed at 2 s {:.3} m/s", o.speed_at_2s());
     // Within the law's own gap to the records (tests/slide_law.rs: 7%).
     assert!(
         (o.at_2s[0] / o.at_2s[1] - 1.0).abs() < 0.07,
@@ -413,12 +457,13 @@ fn d120_free_coarse_f64() {
 
 /// The free d120 run at 0.03 m with the walls' backstop reaching 0.25 dp in place of 0.75 dp:
 /// in the towing tank that took a fifth off the drag (`towed_drag`). Against the same run with
-/// the built backstop (`d120_free_coarse_f64`'s reason) and the laboratory.
+/// every wall's at 0.75 dp (build of f9b80ed, before the shell's own range) and the
+/// laboratory.
 ///
 /// Measured (f64, the whole tank, 92,962 particles, 7,605 steps, 1,914 s on two cores beside
 /// another run; build of 8315644 with the range set after the build):
 ///
-/// | | backstop 0.25 dp | built (0.75 dp) | laboratory / law |
+/// | | backstop 0.25 dp | 0.75 dp | laboratory / law |
 /// |---|---|---|---|
 /// | displacement at 1 s | 0.613 m (+16%) | 0.508 m (-3.8%) | 0.528 m |
 /// | displacement at 2 s | 2.213 m (+17.7%) | 1.454 m (-22.7%) | 1.880 m |
@@ -455,14 +500,15 @@ fn d120_free_coarse_short_backstop_f64() {
     assert!(o.at_2s[0] > 1.454, "{:?}", o.at_2s);
 }
 
-/// The d120 law run at 0.03 m in the tank cut at 2.3 m to 1.2 s, with the walls' backstop as
-/// built (0.75 dp) and reaching 0.25 dp: with the slide's motion the same in both, does the
+/// The d120 law run at 0.03 m in the tank cut at 2.3 m to 1.2 s, with every wall's backstop
+/// at 0.75 dp (the build before the shell's own range) and at 0.25 dp: with the slide's
+/// motion the same in both, does the
 /// water's response lag less with the shorter one?
 ///
 /// Measured (f64, 55,540 particles, 3,835 steps, about 8 minutes each beside other runs;
 /// Pearson / NRMSE / lead over 0-1.2 s, crest and trough in mm, lab in brackets):
 ///
-/// | gauge | built (0.75 dp) | backstop 0.25 dp |
+/// | gauge | backstop 0.75 dp | backstop 0.25 dp |
 /// |---|---|---|
 /// | 1 | 0.716 / 0.542 / -0.122 s; +2.78 / -8.65 (+0.59 / -5.12) | 0.824 / 0.364 / -0.078 s; +2.54 / -7.62 |
 /// | 2 | 0.746 / 0.253 / -0.068 s | 0.907 / 0.146 / -0.038 s |
@@ -472,6 +518,76 @@ fn d120_free_coarse_short_backstop_f64() {
 /// moves by the law: the water's response to the same motion comes 0.03-0.05 s sooner and
 /// smaller with the shorter one. (Gauge 4's NRMSE over this window is large because its
 /// record hardly moves before 1.2 s: -0.13 to +1.70 mm.)
+/// Which walls' backstop holds the free slide back: the free d120 run at 0.03 m with the
+/// backstop shortened to 0.25 dp from the slide's own particles alone (shell and keel),
+/// from its shell alone and from its keel alone, the static walls' (bed, symmetry plane) at
+/// 0.75 dp; against every wall's at 0.75 dp (1.454 m at 2 s, build of f9b80ed, the reason
+/// of `d120_free_coarse_f64` before the shell's own range) and at 0.25 dp
+/// (`d120_free_coarse_short_backstop_f64`).
+///
+/// Measured (f64, 92,962 particles, about 7,600 steps, 1,370-1,900 s on two cores beside
+/// another run; gauges 1, 2 and 4; lead negative: late):
+///
+/// | at 0.25 dp | at 1 s | at 2 s | speed at 2 s | Pearson | NRMSE | lead |
+/// |---|---|---|---|---|---|---|
+/// | every wall | 0.613 m | 2.213 m | 1.96 m/s | 0.929, 0.971, 0.981 | 0.243, 0.084, 0.141 | -0.034, +0.028, +0.014 s |
+/// | the slide (shell and keel) | 0.613 m | 2.174 m | 1.88 m/s | 0.926, 0.969, 0.979 | 0.257, 0.086, 0.140 | -0.032, +0.030, +0.016 s |
+/// | the shell | 0.599 m | 2.046 m | 1.73 m/s | 0.887, 0.983, 0.984 | 0.305, 0.068, 0.130 | -0.060, +0.014, -0.006 s |
+/// | the keel | 0.498 m | 1.430 m | 1.00 m/s | 0.819, 0.795, 0.793 | 0.385, 0.152, 0.219 | -0.078, -0.082, -0.116 s |
+/// | none (all 0.75 dp) | 0.508 m | 1.454 m | 1.03 m/s | 0.789, 0.827, 0.807 | 0.413, 0.144, 0.218 | -0.07 to -0.11 s |
+///
+/// (laboratory: 0.528 m and 1.880 m; the law's speed at 2 s 1.47 m/s). The shell's backstop
+/// makes almost all of it; the keel's alone changes nothing, the static walls' a little.
+#[test]
+#[ignore = "for the note: the free d120 run at 0.03 m with the slide's backstop shorter (23 min on two cores)"]
+fn d120_free_coarse_short_body_backstop_f64() {
+    let Some(o) = free_coarse_with(Tank {
+        backstop_range: Some(0.75),
+        body_backstop_range: Some(0.25),
+        keel_backstop_range: Some(0.25),
+        ..Tank::default()
+    }) else {
+        return;
+    };
+    assert!(o.at_2s[0] > 1.1 * 1.454, "{:?}", o.at_2s);
+}
+
+/// The same with the shell's backstop alone shortened to 0.25 dp.
+#[test]
+#[ignore = "for the note: the free d120 run at 0.03 m with the shell's backstop shorter (23 min on two cores)"]
+fn d120_free_coarse_short_shell_backstop_f64() {
+    let Some(o) = free_coarse_with(Tank {
+        backstop_range: Some(0.75),
+        body_backstop_range: Some(0.25),
+        ..Tank::default()
+    }) else {
+        return;
+    };
+    assert!(o.at_2s[0] > 1.1 * 1.454, "{:?}", o.at_2s);
+}
+
+/// The same with the keel's backstop alone shortened to 0.25 dp: as with every wall's at
+/// 0.75 dp, within 5%.
+#[test]
+#[ignore = "for the note: the free d120 run at 0.03 m with the keel's backstop shorter (23 min on two cores)"]
+fn d120_free_coarse_short_keel_backstop_f64() {
+    let Some(o) = free_coarse_with(Tank {
+        backstop_range: Some(0.75),
+        keel_backstop_range: Some(0.25),
+        ..Tank::default()
+    }) else {
+        return;
+    };
+    assert!((o.at_2s[0] / 1.454 - 1.0).abs() < 0.05, "{:?}", o.at_2s);
+}
+
+/// The free d120 run at 0.03 m to 2 s with `tank`'s changes (None without the records).
+fn free_coarse_with(tank: Tank) -> Option<Outcome> {
+    let o = run_case_in::<f64>(120, true, None, 2.0, tank)?;
+    println!("speed at 2 s {:.3} m/s", o.speed_at_2s());
+    Some(o)
+}
+
 #[test]
 #[ignore = "for the note: the law run's start against the backstop's range (about 10 minutes on two cores)"]
 fn d120_law_start_against_backstop_range() {
@@ -479,10 +595,11 @@ fn d120_law_start_against_backstop_range() {
         let tank = Tank {
             x_max: Some(CUT),
             backstop_range: r0,
+            ..Tank::default()
         };
         run_case_in::<f64>(120, false, None, 1.2, tank)
     };
-    let (Some(built), Some(short)) = (run(None), run(Some(0.25))) else {
+    let (Some(built), Some(short)) = (run(Some(0.75)), run(Some(0.25))) else {
         return;
     };
     let lead = |o: &Outcome| {
