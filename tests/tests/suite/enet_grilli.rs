@@ -541,29 +541,18 @@ fn d120_free_coarse_short_backstop_f64() {
 #[test]
 #[ignore = "for the note: the free d120 run at 0.03 m with the slide's backstop shorter (23 min on two cores)"]
 fn d120_free_coarse_short_body_backstop_f64() {
-    let Some(o) = free_coarse_with(Tank {
-        backstop_range: Some(0.75),
-        body_backstop_range: Some(0.25),
-        keel_backstop_range: Some(0.25),
-        ..Tank::default()
-    }) else {
-        return;
-    };
-    assert!(o.at_2s[0] > 1.1 * 1.454, "{:?}", o.at_2s);
+    if let Some(at_2s) = free_with_slide_backstop(Some(0.25), Some(0.25)) {
+        assert!(at_2s > 1.1 * 1.454, "{at_2s}");
+    }
 }
 
 /// The same with the shell's backstop alone shortened to 0.25 dp.
 #[test]
 #[ignore = "for the note: the free d120 run at 0.03 m with the shell's backstop shorter (23 min on two cores)"]
 fn d120_free_coarse_short_shell_backstop_f64() {
-    let Some(o) = free_coarse_with(Tank {
-        backstop_range: Some(0.75),
-        body_backstop_range: Some(0.25),
-        ..Tank::default()
-    }) else {
-        return;
-    };
-    assert!(o.at_2s[0] > 1.1 * 1.454, "{:?}", o.at_2s);
+    if let Some(at_2s) = free_with_slide_backstop(Some(0.25), None) {
+        assert!(at_2s > 1.1 * 1.454, "{at_2s}");
+    }
 }
 
 /// The same with the keel's backstop alone shortened to 0.25 dp: as with every wall's at
@@ -571,21 +560,24 @@ fn d120_free_coarse_short_shell_backstop_f64() {
 #[test]
 #[ignore = "for the note: the free d120 run at 0.03 m with the keel's backstop shorter (23 min on two cores)"]
 fn d120_free_coarse_short_keel_backstop_f64() {
-    let Some(o) = free_coarse_with(Tank {
-        backstop_range: Some(0.75),
-        keel_backstop_range: Some(0.25),
-        ..Tank::default()
-    }) else {
-        return;
-    };
-    assert!((o.at_2s[0] / 1.454 - 1.0).abs() < 0.05, "{:?}", o.at_2s);
+    if let Some(at_2s) = free_with_slide_backstop(None, Some(0.25)) {
+        assert!((at_2s / 1.454 - 1.0).abs() < 0.05, "{at_2s}");
+    }
 }
 
-/// The free d120 run at 0.03 m to 2 s with `tank`'s changes (None without the records).
-fn free_coarse_with(tank: Tank) -> Option<Outcome> {
+/// The free d120 run at 0.03 m to 2 s with every wall's backstop at 0.75 dp but the shell's
+/// and the keel's where given (spacings): the slide's displacement at 2 s (None without the
+/// records).
+fn free_with_slide_backstop(shell: Option<f64>, keel: Option<f64>) -> Option<f64> {
+    let tank = Tank {
+        backstop_range: Some(0.75),
+        body_backstop_range: shell,
+        keel_backstop_range: keel,
+        ..Tank::default()
+    };
     let o = run_case_in::<f64>(120, true, None, 2.0, tank)?;
     println!("speed at 2 s {:.3} m/s", o.speed_at_2s());
-    Some(o)
+    Some(o.at_2s[0])
 }
 
 #[test]
