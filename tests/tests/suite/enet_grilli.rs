@@ -67,7 +67,8 @@
 //! (`d120_free_coarse_short_body_backstop_f64` and the two tests after it). So the shell's
 //! backstop now reaches 0.5 dp (`Params::body_repulsion_range`, and `towed_drag` for why that
 //! range), the others' 0.75 dp: the free d120 slide at 0.03 m is at 0.578 m at 1 s (+9.5%)
-//! and 1.871 m at 2 s (-0.5%), and its gauges lag by 0.008 to 0.066 s
+//! and 1.871 m at 2 s (-0.5%), at 1.478 m/s (the law's 1.47), and its gauges lag by 0.008
+//! to 0.066 s
 //! (`d120_free_coarse_f64`'s reason).
 //!
 //! In both 2 s runs the leading crest, the water pushed ahead of the slide, is too high: at
@@ -440,7 +441,7 @@ fn d120_law_coarse_f32() {
 }
 
 #[test]
-#[ignore = "does not match yet (d120 free, 0.03 m, the shell's backstop at 0.5 dp: slide at 0.578 m at 1 s (lab 0.528, +9.5%) and 1.871 m at 2 s (lab 1.880, -0.5%); Pearson 0.865, 0.982, 0.958; NRMSE 0.324, 0.063, 0.145; gauges lag by 0.008 to 0.066 s; 23 min on two cores alone, 34 beside another run)"]
+#[ignore = "does not match yet (d120 free, 0.03 m, the shell's backstop at 0.5 dp: slide at 0.578 m at 1 s (lab 0.528, +9.5%) and 1.871 m at 2 s (lab 1.880, -0.5%), speed 1.478 m/s at 2 s (law 1.47); Pearson 0.865, 0.982, 0.958; NRMSE 0.324, 0.063, 0.145; gauges lag by 0.008 to 0.066 s; 23 min on two cores alone, 34 beside another run)"]
 fn d120_free_coarse_f64() {
     let Some(o) = run_case::<f64>(120, true, None, 2.0) else {
         return;
