@@ -59,12 +59,13 @@ pub struct ModelPlan {
 
 /// A body moved by the fluid and thinner than this many spacings gets a note in the plan: it
 /// takes too much drag. Measured on the Enet & Grilli cross-section towed at 0.85 m/s through
-/// 0.4 m of water (the suite's `towed_drag`): 53.4, 41.8 and 37.0 N/m at 0.02, 0.01 and
-/// 0.005 m, where [`crate::bodies::Body::thickness`] reads it as 4.0, 8.0 and 16.0 spacings
-/// thick; that is 1.57, 1.23 and 1.09 times the 34 N/m that a Richardson extrapolation of the
-/// three gives for a fine spacing. So the excess is a fifth at 8 spacings and grows fast
-/// below. The free Enet & Grilli slide at 0.03 m (read as 3.5 spacings thick) stops
-/// accelerating at half the laboratory's terminal speed.
+/// 0.4 m of water (the suite's `towed_drag`), with the body's backstop at 0.75 dp (the build
+/// before the shell's own range): 53.4, 41.8 and 37.0 N/m at 0.02, 0.01 and 0.005 m, where
+/// [`crate::bodies::Body::thickness`] reads it as 4.0, 8.0 and 16.0 spacings thick; that is
+/// 1.57, 1.23 and 1.09 times the 34 N/m that a Richardson extrapolation of the three gives
+/// for a fine spacing. With the shell's backstop at 0.5 dp the 0.02 m figure is 48.4 N/m
+/// (the finer ones are not remeasured), and the free Enet & Grilli slide at 0.03 m (read as
+/// 3.5 spacings thick) is on the laboratory's displacement at 2 s but 9.5% ahead at 1 s.
 pub const THIN_BODY_SPACINGS: f64 = 8.0;
 
 /// The time-step limits an `auto` viscous solver is decided from (s).
@@ -316,7 +317,7 @@ impl fmt::Display for ModelPlan {
         if !thin.is_empty() {
             write!(
                 f,
-                "\nnote: {} spacings thick (under {THIN_BODY_SPACINGS}): a body moved by the fluid this thin takes too much drag and moves too slowly (one towed 4, 8 and 16 spacings thick took 1.57, 1.23 and 1.09 times the drag extrapolated to a fine spacing); refine the spacing, or prescribe its motion by a law",
+                "\nnote: {} spacings thick (under {THIN_BODY_SPACINGS}): a body moved by the fluid this thin takes more drag than at a fine spacing (one towed 4, 8 and 16 spacings thick took 1.57, 1.23 and 1.09 times the drag extrapolated to a fine spacing); refine the spacing, or prescribe its motion by a law",
                 thin.join(", ")
             )?;
         }
