@@ -71,9 +71,8 @@ pub struct Params<T: Real, const D: usize> {
     /// Wall repulsion strength D (m2/s2).
     pub repulsion: T,
     /// Wall repulsion range r0 (m) of static wall particles: dp for repulsive walls (Monaghan
-    /// 1994); 0.75 dp for the
-    /// backstop of dummy walls, so that it only acts on a particle that has come a quarter
-    /// spacing closer than the rest distance. (With r0 = dp the backstop switches on at the
+    /// 1994); 0.75 dp for the backstop of dummy walls, so that it only acts on a particle
+    /// that has come a quarter spacing closer than the rest distance. (With r0 = dp the backstop switches on at the
     /// rest distance of fluid and wall, and a still column bounces on it: a measured 3% to
     /// 13% growing pressure oscillation over 3 s in the 3D tank.)
     pub repulsion_range: T,
