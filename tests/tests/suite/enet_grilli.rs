@@ -25,9 +25,9 @@
 //! Each comparison also prints the simulated series' lead on the record (negative: it lags)
 //! and the Pearson and NRMSE with that lead taken out (`compare_wave`). With every wall's
 //! backstop at 0.75 dp (the builds before the shell's own range; the 2 s law runs are not
-//! yet measured with it) the d120 law runs lag
-//! by 0.06 to 0.13 s, the d189 law run by 0.07 to 0.14 s and the d120 free run by 0.07 to
-//! 0.11 s at 0.03 m (0.008 to 0.066 s with the shell's at 0.5 dp) and by 0.00 to 0.04 s at 0.02 m, where its slide runs ahead of the
+//! yet measured with it) the d120 law runs lag by 0.06 to 0.13 s, the d189 law run by 0.07
+//! to 0.14 s and the d120 free run by 0.07 to 0.11 s at 0.03 m (0.008 to 0.066 s with the
+//! shell's at 0.5 dp) and by 0.00 to 0.04 s at 0.02 m, where its slide runs ahead of the
 //! laboratory's early on (`d120_free_fine_f64`). The d189 free run at 0.02 m, with the exact
 //! still-water drive, lags by 0.04 to 0.05 s at gauges 1 and 2 and by 0.10 to 0.11 s at
 //! gauges 3 and 4, as the law run does there (`d189_free_fine_f64`).
@@ -68,8 +68,7 @@
 //! backstop now reaches 0.5 dp (`Params::body_repulsion_range`, and `towed_drag` for why that
 //! range), the others' 0.75 dp: the free d120 slide at 0.03 m is at 0.578 m at 1 s (+9.5%)
 //! and 1.871 m at 2 s (-0.5%), at 1.478 m/s (the law's 1.47), and its gauges lag by 0.008
-//! to 0.066 s
-//! (`d120_free_coarse_f64`'s reason).
+//! to 0.066 s (`d120_free_coarse_f64`'s reason).
 //!
 //! In both 2 s runs the leading crest, the water pushed ahead of the slide, is too high: at
 //! gauge 2 3.98 mm (1.5 dp) and 4.45 mm (2 dp) at 0.9 s against the lab's 1.85 mm, at gauge 4
@@ -170,7 +169,8 @@ fn water_inside_slide<T: Real>(sim: &slidewave_core::Simulation<T, 3>, scene: &S
 struct Tank {
     /// The far wall moved to this x (m).
     x_max: Option<f64>,
-    /// The walls' repulsive backstop reaching this many spacings (the built one: 0.75).
+    /// Every wall's repulsive backstop, the slide's shell and keel included, reaching this many
+    /// spacings (as built: 0.75, the shell's 0.5).
     backstop_range: Option<f64>,
     /// The slide's shell's backstop reaching this many spacings, set after `backstop_range`.
     body_backstop_range: Option<f64>,
@@ -441,7 +441,7 @@ fn d120_law_coarse_f32() {
 }
 
 #[test]
-#[ignore = "does not match yet (d120 free, 0.03 m, the shell's backstop at 0.5 dp: slide at 0.578 m at 1 s (lab 0.528, +9.5%) and 1.871 m at 2 s (lab 1.880, -0.5%), speed 1.478 m/s at 2 s (law 1.47); Pearson 0.865, 0.982, 0.958; NRMSE 0.324, 0.063, 0.145; gauges lag by 0.008 to 0.066 s; 23 min on two cores alone, 34 beside another run)"]
+#[ignore = "does not match yet (d120 free, 0.03 m, the shell's backstop at 0.5 dp: slide at 0.578 m at 1 s (lab 0.528, +9.5%) and 1.871 m at 2 s (lab 1.880, -0.5%), speed 1.478 m/s at 2 s (law 1.47); Pearson 0.865, 0.982, 0.958; NRMSE 0.324, 0.063, 0.145; gauges lag by 0.008 to 0.066 s; 33 min on two cores beside another run)"]
 fn d120_free_coarse_f64() {
     let Some(o) = run_case::<f64>(120, true, None, 2.0) else {
         return;

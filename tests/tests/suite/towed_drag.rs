@@ -1223,7 +1223,7 @@ fn the_drag_is_a_separated_wake() {
 ///
 /// Measured (f64): with the body's backstop at 0.75 dp, 13.6% of the water has a water
 /// neighbour nearer than 0.75 dp and 0.28% one nearer than 0.5 dp (the nearest pair
-/// 0.265 dp); 0.38% has a body particle nearer than 0.75 dp, none nearer than 0.71 dp. At
+/// 0.265 dp); 0.38% has a body particle nearer than 0.75 dp, none nearer than 0.708 dp. At
 /// 0.5 dp: 12.5%, 0.56% (0.335 dp); 1.17% and none nearer than 0.506 dp. In f32 at 0.5 dp:
 /// 11.9%, 0.56% (0.080 dp); 1.50% and none nearer than 0.492 dp.
 fn towed_flow_separations<T: Real>() {
