@@ -502,6 +502,28 @@ pub fn csv_with_header(path: &std::path::Path) -> (csv::Reader<std::fs::File>, V
     (rows, header)
 }
 
+/// Sets the walls' repulsive backstop ranges after the build, in spacings `dp` (m): `every`
+/// for every wall particle (static, shell and keel), then `shell` and `keel` for a body's
+/// shell and keel particles alone; `None` leaves a range as it is.
+pub fn set_backstop_ranges<T: Real, const D: usize>(
+    sim: &mut Simulation<T, D>,
+    dp: f64,
+    (every, shell, keel): (Option<f64>, Option<f64>, Option<f64>),
+) {
+    let p = &mut sim.params;
+    if let Some(r0) = every {
+        p.repulsion_range = T::of(r0 * dp);
+        p.body_repulsion_range = T::of(r0 * dp);
+        p.keel_repulsion_range = T::of(r0 * dp);
+    }
+    if let Some(r0) = shell {
+        p.body_repulsion_range = T::of(r0 * dp);
+    }
+    if let Some(r0) = keel {
+        p.keel_repulsion_range = T::of(r0 * dp);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

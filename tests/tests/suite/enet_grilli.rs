@@ -83,7 +83,7 @@ use slidewave_core::{Real, Scene, build};
 use slidewave_dsl::{CompileOptions, compile};
 use slidewave_tests::{
     WAVE_TABLE_HEADER, WaveComparison, advance, compare_gauges, enet_grilli_record, interpolate,
-    scenarios_dir, unrecorded_row,
+    scenarios_dir, set_backstop_ranges, unrecorded_row,
 };
 
 const LAW_LINE: &str =
@@ -192,17 +192,15 @@ fn run_case_in<T: Real>(
         scene.domain.max[0] = x;
     }
     let mut sim = build::<T, 3>(&scene).expect("builds");
-    if let Some(r0) = tank.backstop_range {
-        sim.params.repulsion_range = T::of(r0 * scene.spacing);
-        sim.params.body_repulsion_range = T::of(r0 * scene.spacing);
-        sim.params.keel_repulsion_range = T::of(r0 * scene.spacing);
-    }
-    if let Some(r0) = tank.keel_backstop_range {
-        sim.params.keel_repulsion_range = T::of(r0 * scene.spacing);
-    }
-    if let Some(r0) = tank.body_backstop_range {
-        sim.params.body_repulsion_range = T::of(r0 * scene.spacing);
-    }
+    set_backstop_ranges(
+        &mut sim,
+        scene.spacing,
+        (
+            tank.backstop_range,
+            tank.body_backstop_range,
+            tank.keel_backstop_range,
+        ),
+    );
     let clock = std::time::Instant::now();
     let (mut t, dt) = (0.0, 0.01);
     let mut times = vec![0.0];

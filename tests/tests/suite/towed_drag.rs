@@ -169,6 +169,7 @@ use slidewave_core::physics::pair::repulsion;
 use slidewave_core::real::Vector;
 use slidewave_core::scene::{BodyMotion, PrescribedLaw};
 use slidewave_core::{Real, Simulation, build};
+use slidewave_tests::set_backstop_ranges;
 
 const U: f64 = 0.85;
 const B: f64 = 0.395;
@@ -203,7 +204,8 @@ struct Towed {
     /// The body's particles fill the outline on a lattice this many times finer than the
     /// fluid's ([`refine_shell`]; 1: the builder's shell).
     refine: usize,
-    /// The backstop's range r0 in spacings, for every wall (None: as built, 0.75).
+    /// The backstop's range r0 in spacings, for every wall (None: as built, 0.75 and the
+    /// shell's 0.5).
     backstop_range: Option<f64>,
     /// The backstop's range r0 in spacings from the body's particles alone, set after
     /// `backstop_range` (None: as that leaves it).
@@ -589,14 +591,7 @@ fn drag<T: Real>(
     if fitted {
         fit_shell(&mut sim, &outline_points(outline, 1.0, lift), dp);
     }
-    if let Some(r0) = backstop_range {
-        sim.params.repulsion_range = T::of(r0 * dp);
-        sim.params.body_repulsion_range = T::of(r0 * dp);
-        sim.params.keel_repulsion_range = T::of(r0 * dp);
-    }
-    if let Some(r0) = body_backstop_range {
-        sim.params.body_repulsion_range = T::of(r0 * dp);
-    }
+    set_backstop_ranges(&mut sim, dp, (backstop_range, body_backstop_range, None));
     if refine > 1 {
         refine_shell(
             &mut sim,
