@@ -9,6 +9,15 @@
 //! as the air it stands for would. With the pressure clamped at zero instead, the wall
 //! particles above the water pushed the fluid beside the wall down with the fluid's own
 //! pressure: in a still tank the surface at a wall sank 0.22 spacings and the tank sloshed.
+//!
+//! A static wall particle that faces down (a lid, the underside of an overhang: its normal
+//! within 60 degrees of gravity) is not above the water it sees, which lies under it: it
+//! keeps its pressure term, with p_w clamped at zero. Under the lid of a closed channel the
+//! fluid's pressure is close to zero and the extrapolation takes rho g dz off it, so most of
+//! the lid read negative; leaving their term out made the lid a free surface (measured on
+//! the lock exchange of the suite at 1 cm: the light current under the lid at Fr = 0.363,
+//! and 0.417 with the lid's term kept).
+//!
 //! Body particles keep p_w >= 0 (a body's wake may hold a negative gauge pressure, which
 //! must not switch its wall off). Every wall particle's density, which the continuity pass
 //! uses, comes from max(p_w, 0).
@@ -29,7 +38,8 @@ use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Updates `pres`, `rho` and `vel_visc` of every wall particle from the fluid; the first
-/// `static_count` are static walls (negative pressure kept), the rest body particles.
+/// `static_count` are static walls (negative pressure kept, except where they face down),
+/// the rest body particles.
 /// `contact` is every fluid particle's wall neighbours at the current positions.
 #[allow(clippy::too_many_arguments)]
 pub fn run<T: Real, K: Kernel<T>, const D: usize>(
@@ -62,9 +72,10 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize>(
         vol,
         mass,
         vel_visc,
+        normal,
         ..
     } = walls;
-    let (pos, vel, acc, mass) = (&*pos, &*vel, &*acc, &*mass);
+    let (pos, vel, acc, mass, normal) = (&*pos, &*vel, &*acc, &*mass, &*normal);
     pres.par_iter_mut()
         .zip(rho.par_iter_mut())
         .zip(vol.par_iter_mut())
@@ -90,7 +101,11 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize>(
             if sw > T::zero() {
                 let p = (sp + (gravity - acc[w]).dot(&srx)) / sw;
                 let p_plus = if p > T::zero() { p } else { T::zero() };
-                *p_out = if w < static_count { p } else { p_plus };
+                *p_out = if w < static_count && !faces_down(&normal[w], gravity) {
+                    p
+                } else {
+                    p_plus
+                };
                 *rho_out = eos.density(p_plus, rho0);
                 *vol_out = mass[w] / *rho_out;
                 *v_out = vel[w] * T::of(2.0) - sv / sw;
@@ -101,4 +116,39 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize>(
                 *v_out = vel[w];
             }
         });
+}
+
+/// Whether a wall normal `n` (pointing into the fluid) lies within 60 degrees of `gravity`:
+/// n . g >= cos(60 deg) |n| |g|, squared to avoid the roots. False without gravity and for a
+/// zero normal.
+fn faces_down<T: Real, const D: usize>(n: &Vector<T, D>, gravity: &Vector<T, D>) -> bool {
+    let ng = n.dot(gravity);
+    ng > T::zero() && ng * ng >= T::of(0.25) * gravity.norm_squared() * n.norm_squared()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::faces_down;
+    use crate::real::Vector;
+
+    #[test]
+    fn a_lid_faces_down_and_a_floor_or_a_side_wall_does_not() {
+        let g = Vector::<f64, 2>::new(0.0, -9.81);
+        let at = |deg: f64| {
+            let a = deg.to_radians();
+            Vector::<f64, 2>::new(a.sin(), -a.cos())
+        };
+        // Angles from straight down.
+        assert!(faces_down(&at(0.0), &g));
+        assert!(faces_down(&at(45.0), &g));
+        assert!(faces_down(&at(59.0), &g));
+        assert!(!faces_down(&at(61.0), &g));
+        assert!(!faces_down(&at(90.0), &g));
+        assert!(!faces_down(&at(180.0), &g));
+        assert!(!faces_down(&Vector::zeros(), &g));
+        assert!(!faces_down(&at(0.0), &Vector::zeros()));
+        let g3 = Vector::<f32, 3>::new(0.0, 0.0, -9.81);
+        assert!(faces_down(&Vector::<f32, 3>::new(0.0, 0.3, -1.0), &g3));
+        assert!(!faces_down(&Vector::<f32, 3>::new(1.0, 0.0, -0.2), &g3));
+    }
 }
