@@ -10,15 +10,19 @@
 //! smallest x of the light fluid in the highest quarter); its speed is the slope of the
 //! position between 1 s and 3 s (the light front reaches the left wall after 3.2 s).
 //!
-//! Measured by this test at 1 cm (20 particles over the depth): Fr = 0.306 (heavy) and
-//! 0.363 (light) in f64, 0.318 and 0.357 in f32. By CLI runs of the same scene, fronts read
-//! from snapshots every 0.25 s (f64): 0.305 and 0.33 at 1 cm, 0.377 and 0.39 at 5 mm, and at
-//! 1 cm with one setting changed: no artificial viscosity 0.35 / 0.38, the Riemann scheme
-//! 0.34 / 0.40, particle shifting 0.30 / 0.38 (at 5 mm 0.38 / 0.41), no density diffusion
-//! 0.30 / 0.34, h = 2 dp 0.41 / 0.35, h = 1.2 dp the heavy current nearly stops
-//! (0.08 / 0.28). So the current runs 20-40% slow at the spacings that slide scenes afford,
-//! and no setting brings it to the experiment: the ignored test states the gap, the default
-//! one guards the coarse figure.
+//! Measured by this test at 1 cm (20 particles over the depth): Fr = 0.326 (heavy) and
+//! 0.417 (light) in f64, 0.314 and 0.413 in f32; at 5 mm 0.392 and 0.416 (f64). The light
+//! current runs under the lid: at 1 cm it ran at 0.363 (f64) while the lid's wall
+//! particles, whose extrapolated pressure is negative there, took no part in the pressure
+//! term and so left a free surface under the lid (`dummy_walls`: a wall that faces down now
+//! keeps its term, with p_w >= 0). Before that change, by CLI runs of the same scene with
+//! fronts read from snapshots every 0.25 s (f64): 0.305 and 0.33 at 1 cm, 0.377 and 0.39 at
+//! 5 mm, and at 1 cm with one setting changed: no artificial viscosity 0.35 / 0.38, the
+//! Riemann scheme 0.34 / 0.40, particle shifting 0.30 / 0.38 (at 5 mm 0.38 / 0.41), no
+//! density diffusion 0.30 / 0.34, h = 2 dp 0.41 / 0.35, h = 1.2 dp the heavy current nearly
+//! stops (0.08 / 0.28). So the current runs 15-35% slow at the spacings that slide scenes
+//! afford, and no setting brings it to the experiment: the ignored test states the gap, the
+//! default one guards the coarse figure.
 //!
 //! What holds the heavy current back is the pressure it carries. A closed box's flow does not
 //! change when a uniform pressure is added, but the simulated one does: with 1, 2 and 4 kPa
@@ -31,7 +35,7 @@
 //! Simple shear is not resisted: in a periodic channel 0.2 m deep sheared at 1.5 /s, with
 //! one fluid or two, the shear decays by the same 10% in 2 s with gravity (pressure up to
 //! 2 kPa) and without. `set own_pressure_cap 3` caps that part in the fluid's interior
-//! (`momentum::own_pressure`): the heavy front then runs at 0.433, the light one at 0.347.
+//! (`momentum::own_pressure`): the heavy front then runs at 0.442, the light one at 0.396.
 
 use slidewave_core::{Real, build};
 use slidewave_tests::{advance, compile_scenario};
@@ -89,11 +93,13 @@ fn froude<T: Real>(spacing: f64, extra: &str) -> (f64, f64) {
     fr
 }
 
-/// At 1 cm both fronts must run at 0.25 sqrt(g' H) at least (measured 0.306 and 0.363): a
-/// guard against the coupling getting slower, not the experiment's figure.
+/// At 1 cm the heavy front must run at 0.29 sqrt(g' H) at least and the light one at 0.38
+/// (measured 0.326 / 0.417 in f64, 0.314 / 0.413 in f32; the light guard fails if the lid
+/// turns back into a free surface, 0.363 then): a guard against the coupling getting
+/// slower, not the experiment's figure.
 fn coarse<T: Real>() {
     let (h, l) = froude::<T>(0.01, "");
-    assert!(h >= 0.25 && l >= 0.25, "Froude numbers {h:.3}, {l:.3}");
+    assert!(h >= 0.29 && l >= 0.38, "Froude numbers {h:.3}, {l:.3}");
 }
 
 #[test]
@@ -109,22 +115,21 @@ fn lock_exchange_fronts_move_f32() {
 
 /// The experiment's speed within 10% (Fr >= 0.45 for both fronts) at 5 mm.
 #[test]
-#[ignore = "does not match yet (5 mm, f64: Fr 0.377 heavy, 0.39 light against 0.5; about 4 minutes on two cores)"]
+#[ignore = "does not match yet (5 mm, f64: Fr 0.392 heavy, 0.416 light against 0.5; about 3 minutes on two cores)"]
 fn lock_exchange_fronts_match_the_energy_conserving_speed() {
     let (h, l) = froude::<f64>(0.005, "");
     assert!(h >= 0.45 && l >= 0.45, "Froude numbers {h:.3}, {l:.3}");
 }
 
 /// With `set own_pressure_cap 3` (`momentum::own_pressure`) the heavy current is no longer
-/// held back by the pressure it carries deep down: at 1 cm Fr = 0.433 (heavy) and 0.347
-/// (light) in f64 against 0.306 and 0.363 without. The light current, under the lid where
-/// the pressure is low, is not helped: what holds it back is something else. (A first
-/// version that also capped the particles under the lid, whose wall particles take no part
-/// in the pressure term there, gave 0.448 / 0.367.) The guards are set below the measured
-/// figures.
+/// held back by the pressure it carries deep down: at 1 cm Fr = 0.442 (heavy) and 0.396
+/// (light) in f64, 0.440 / 0.390 in f32, against 0.326 / 0.417 without. The light current,
+/// under the lid where the pressure is low, is not helped (a little slowed): what holds it
+/// back is something else. (Before the lid kept its pressure term: 0.433 / 0.347.) The
+/// guards are set below the measured figures.
 fn capped<T: Real>() {
     let (h, l) = froude::<T>(0.01, "set own_pressure_cap 3\n");
-    assert!(h >= 0.41 && l >= 0.33, "Froude numbers {h:.3}, {l:.3}");
+    assert!(h >= 0.41 && l >= 0.36, "Froude numbers {h:.3}, {l:.3}");
 }
 
 #[test]
