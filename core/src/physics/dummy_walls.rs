@@ -16,7 +16,13 @@
 //! fluid's pressure is close to zero and the extrapolation takes rho g dz off it, so most of
 //! the lid read negative; leaving their term out made the lid a free surface (measured on
 //! the lock exchange of the suite at 1 cm: the light current under the lid at Fr = 0.363,
-//! and 0.417 with the lid's term kept).
+//! and 0.417 with the lid's term kept; a still tank closed by a lid moved at 5-23% of
+//! sqrt(g H), and stays under 1% with it). The clamp at zero, where the hydrostatic
+//! extrapolation asks for less, pushes the water down a little harder than hydrostatics
+//! does: a closed tank filled to its lid settles about one rho0 g dp above the fill's
+//! pressure (first order in dp; the suite's `closed_tank`). Zero and not the negative
+//! extrapolation, because that would hold a lone splash particle up against the ceiling as
+//! if a column of water hung from it (reasoned, not measured).
 //!
 //! Body particles keep p_w >= 0 (a body's wake may hold a negative gauge pressure, which
 //! must not switch its wall off). Every wall particle's density, which the continuity pass

@@ -14,6 +14,7 @@ mod body_viscous;
 mod buchner;
 mod bundled;
 mod checkpoint;
+mod closed_tank;
 mod dam_break;
 mod domain_walls;
 mod enet_grilli;
