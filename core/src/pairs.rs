@@ -3,10 +3,11 @@
 //!
 //! Before, each pass walked the cell grid itself and recomputed r, |r| and F(|r|) for every
 //! pair: the search and the kernel took about 70% of a step, and continuity and momentum did
-//! both at the same positions. A list stores, per pair, the neighbour's index, x_ab, |x_ab|
-//! and F_ab = W'(r)/r, in the order the grid visits them, so every sum adds the same terms in
-//! the same order as the grid walk did: results are bitwise those of the walk, and do not
-//! depend on the thread count (each particle's list is built by one task, in grid order).
+//! both at the same positions. A list stores, per pair, the neighbour's index, x_ab and
+//! F_ab = W'(r)/r (|x_ab| only where a term asks: [`Pair::dist`]), in the order the grid
+//! visits them, so every sum adds the same terms in the same order as the grid walk did:
+//! results are bitwise those of the walk, and do not depend on the thread count (each
+//! particle's list is built by one task, in grid order).
 //!
 //! With a skin (`skin`) the grid walk runs only now and then: it gathers every particle's
 //! candidates within the support plus the skin, and each step lists the pairs among them
@@ -33,8 +34,6 @@ pub const CHUNK: usize = 1 << CHUNK_BITS;
 pub struct Pair<T: Real, const D: usize> {
     /// x_ab = x_a - x_b, with the periodic image of b next to a (m).
     pub r: Vector<T, D>,
-    /// |x_ab| (m).
-    pub dist: T,
     /// F_ab = W'(|x_ab|) / |x_ab|, so that grad_a W_ab = F_ab x_ab.
     pub f: T,
     /// Index of b in its particle set.
@@ -45,7 +44,6 @@ impl<T: Real, const D: usize> Default for Pair<T, D> {
     fn default() -> Self {
         Pair {
             r: Vector::<T, D>::zeros(),
-            dist: T::zero(),
             f: T::zero(),
             other: 0,
         }
@@ -57,6 +55,14 @@ impl<T: Real, const D: usize> Pair<T, D> {
     #[inline(always)]
     pub fn r2(&self) -> T {
         self.r.norm_squared()
+    }
+
+    /// |x_ab| (m), as the list's kernel took it: sqrt of [`Pair::r2`]. Not stored: only the
+    /// Riemann scheme's terms read it, and a pair list without it is a fifth smaller, which
+    /// the passes that stream it feel.
+    #[inline(always)]
+    pub fn dist(&self) -> T {
+        self.r2().sqrt()
     }
 
     /// Index of b.
@@ -138,10 +144,10 @@ impl<T: Real, const D: usize> Chunk<T, D> {
                     // x - (x_b + shift): the image of b next to x.
                     let r = x - others[b as usize] - shift;
                     let r2 = r.norm_squared();
-                    // `f` is set by `close_particle`: one store less per candidate.
+                    // `f` holds |x_ab|^2 until `close_particle` sets it.
                     let slot = &mut slots[k];
                     slot.r = r;
-                    slot.dist = r2;
+                    slot.f = r2;
                     slot.other = b;
                     k += usize::from((r2 < support2) & (b != own));
                 }
@@ -152,24 +158,20 @@ impl<T: Real, const D: usize> Chunk<T, D> {
     }
 
     /// Ends the list of the particle whose candidates fill the first `kept` slots of
-    /// `scratch` (with |x_ab|^2 in `dist`; `f` is left to this): the kernel for the kept
+    /// `scratch` (with |x_ab|^2 in `f`, which this replaces by F_ab): the kernel for the kept
     /// pairs only, in a loop without the cut-off that also copies them onto the chunk's list.
     #[inline(always)]
     fn close_particle<K: Kernel<T>>(&mut self, kernel: &K, kept: usize) {
-        self.pairs.extend(self.scratch[..kept].iter().map(|p| {
-            let dist = p.dist.sqrt();
-            Pair {
-                dist,
-                f: kernel.f(dist),
-                ..*p
-            }
+        self.pairs.extend(self.scratch[..kept].iter().map(|p| Pair {
+            f: kernel.f(p.f.sqrt()),
+            ..*p
         }));
         self.start.push(self.pairs.len() as u32);
     }
 }
 
 /// Writes every candidate b of `cand` (its image x_b + shift(j) for the j-th) to the next
-/// free slot of `slots` with r = x - (x_b + shift) and |r|^2 in `dist` (`f` untouched),
+/// free slot of `slots` with r = x - (x_b + shift) and |r|^2 in `f` (for `close_particle`),
 /// keeping the slot only when the candidate lies strictly within `support2`: the branch-free
 /// compaction of [`Chunk::fill`]. Returns the number kept.
 #[inline(always)]
@@ -187,7 +189,7 @@ fn compact<T: Real, const D: usize>(
         let r2 = r.norm_squared();
         let slot = &mut slots[kept];
         slot.r = r;
-        slot.dist = r2;
+        slot.f = r2;
         slot.other = b;
         kept += usize::from(r2 < support2);
     }
@@ -500,7 +502,7 @@ mod tests {
                 assert_eq!(p.b(), *b);
                 assert_eq!(p.r, *r);
                 assert_eq!(p.r2().to_f64().to_bits(), r2.to_f64().to_bits());
-                assert_eq!(p.dist, r2.sqrt());
+                assert_eq!(p.dist(), r2.sqrt());
                 assert_eq!(p.f, kernel.f(r2.sqrt()));
             }
             count += walk.len();
@@ -543,7 +545,7 @@ mod tests {
             let (p, q) = (skipping.of(a), walking.of(a));
             assert_eq!(p.len(), q.len());
             for (p, q) in p.iter().zip(q) {
-                assert_eq!((p.b(), p.r, p.dist, p.f), (q.b(), q.r, q.dist, q.f));
+                assert_eq!((p.b(), p.r, p.f), (q.b(), q.r, q.f));
             }
         }
         wall_grid.rebuild(&walls);
@@ -558,7 +560,7 @@ mod tests {
                 let (p, q) = (two.of(a), one.of(a));
                 assert_eq!(p.len(), q.len());
                 for (p, q) in p.iter().zip(q) {
-                    assert_eq!((p.b(), p.r, p.dist, p.f), (q.b(), q.r, q.dist, q.f));
+                    assert_eq!((p.b(), p.r, p.f), (q.b(), q.r, q.f));
                 }
             }
         }

@@ -59,7 +59,7 @@ pub fn run<T: Real, const D: usize, const DIFFUSION: u8, const DUMMY: bool, cons
             let mut d = T::zero();
             let mut sums = ShiftSums::<T, D>::default();
             for p in inner.pairs.of(a) {
-                let (b, r, dist, f) = (p.b(), p.r, p.dist, p.f);
+                let (b, r, f) = (p.b(), p.r, p.f);
                 let vol_b = fluid.vol[b];
                 d += pair::continuity(rho_a, vol_b, &(va - fluid.vel[b]), f, &r);
                 if SHIFT {
@@ -75,7 +75,7 @@ pub fn run<T: Real, const D: usize, const DIFFUSION: u8, const DUMMY: bool, cons
                         (fluid.pres[a], fluid.pres[b]),
                         c.c0,
                         &c.gravity,
-                        &pair::PairGeometry { r, dist, f },
+                        (&pair::PairGeometry { r, f }, p.dist()),
                         vol_b,
                     );
                 }
@@ -86,7 +86,7 @@ pub fn run<T: Real, const D: usize, const DIFFUSION: u8, const DUMMY: bool, cons
                         rho0,
                         hydro,
                         &c.gravity,
-                        &pair::PairGeometry { r, dist, f },
+                        &pair::PairGeometry { r, f },
                         vol_b,
                     );
                 }

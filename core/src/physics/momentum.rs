@@ -138,11 +138,12 @@ pub fn run<T: Real, const D: usize, const LAMINAR: u8, const SCHEME: u8, const D
             let mat_a = fluid.material[a];
             let mut acc = c.gravity - c.pressure_gradient * inv_rho_a;
             for p in inner.pairs.of(a) {
-                let (b, r, dist, f) = (p.b(), p.r, p.dist, p.f);
+                let (b, r, f) = (p.b(), p.r, p.f);
                 let vol_b = fluid.vol[b];
                 let v_ab = va - fluid.vel[b];
                 if SCHEME == RIEMANN {
                     // Two particles at one point (a splash in f32) have no pair direction.
+                    let dist = p.dist();
                     let approach = if dist > T::zero() {
                         -v_ab.dot(&r) / dist
                     } else {
@@ -179,7 +180,7 @@ pub fn run<T: Real, const D: usize, const LAMINAR: u8, const SCHEME: u8, const D
                             fluid.mass[b],
                             (rho_a, fluid.rho[b]),
                             c.alpha_c0_h,
-                            &pair::PairGeometry { r, dist, f },
+                            &pair::PairGeometry { r, f },
                             inv_r2e,
                             &v_ab,
                         );

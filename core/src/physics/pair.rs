@@ -17,14 +17,12 @@ pub fn pressure<T: Real, const D: usize>(
     r * (-(vol_b * (p_a + p_b) * inv_rho_a) * f)
 }
 
-/// The pair a-b as the pair terms see it: x_ab = x_a - x_b, its length r and
-/// F_ab = W'(r) / r, so that grad_a W_ab = F_ab x_ab.
+/// The pair a-b as the pair terms see it: x_ab = x_a - x_b and F_ab = W'(r) / r, so that
+/// grad_a W_ab = F_ab x_ab.
 #[derive(Clone, Copy, Debug)]
 pub struct PairGeometry<T: Real, const D: usize> {
     /// x_ab = x_a - x_b (m).
     pub r: Vector<T, D>,
-    /// |x_ab| (m).
-    pub dist: T,
     /// F_ab = W'(r) / r.
     pub f: T,
 }
@@ -115,17 +113,17 @@ pub fn riemann_pressure<T: Real>(p_a: T, p_b: T, rho_a: T, rho_b: T, c0: T, appr
 /// where the hydrostatic difference rho_mean g . x_ab is taken out of p_a - p_b (as
 /// Fourtakas et al. 2019 do for delta-SPH), so that still water is not diffused. `g` is the
 /// vertical body acceleration; `(rho_a, rho_b)` and `(p_a, p_b)` the pair's densities and
-/// pressures.
+/// pressures; `r_len` = |x_ab|.
 #[inline(always)]
 pub fn riemann_diffusion<T: Real, const D: usize>(
     (rho_a, rho_b): (T, T),
     (p_a, p_b): (T, T),
     c0: T,
     g: &Vector<T, D>,
-    pair: &PairGeometry<T, D>,
+    (pair, r_len): (&PairGeometry<T, D>, T),
     vol_b: T,
 ) -> T {
-    let (r, r_len, f) = (&pair.r, pair.dist, pair.f);
+    let (r, f) = (&pair.r, pair.f);
     let sum = rho_a + rho_b;
     let dynamic = p_a - p_b - sum * T::of(0.5) * g.dot(r);
     T::of(2.0) * rho_a * vol_b * f * r_len * dynamic / (c0 * sum)
@@ -289,15 +287,11 @@ mod tests {
         let rho = 1000.0;
         // Hydrostatic pair: p_b - p_a = rho g dz.
         let (p_a, p_b) = (5000.0, 5000.0 + rho * 9.81 * 0.02);
-        let pair = PairGeometry {
-            r,
-            dist: 0.02,
-            f: -1.0,
-        };
-        let d = riemann_diffusion((rho, rho), (p_a, p_b), 30.0, &g, &pair, 1.0);
+        let pair = PairGeometry { r, f: -1.0 };
+        let d = riemann_diffusion((rho, rho), (p_a, p_b), 30.0, &g, (&pair, 0.02), 1.0);
         assert!(d.abs() < 1e-9, "{d}");
         // A pressure excess at a lowers a's density (F < 0).
-        let d = riemann_diffusion((rho, rho), (p_a + 100.0, p_b), 30.0, &g, &pair, 1.0);
+        let d = riemann_diffusion((rho, rho), (p_a + 100.0, p_b), 30.0, &g, (&pair, 0.02), 1.0);
         assert!(d < 0.0);
     }
 
@@ -379,11 +373,7 @@ mod tests {
         let dz = 0.02;
         let hydro = rho0 / (c0 * c0);
         let r = Vector2::new(0.0, dz); // a above b
-        let pair = PairGeometry {
-            r,
-            dist: dz,
-            f: -1.0,
-        };
+        let pair = PairGeometry { r, f: -1.0 };
         for depth in [0.1, 1.0, 3.0] {
             let rho_a = hydrostatic_density(rho0, b, 9.81, depth);
             let rho_b = hydrostatic_density(rho0, b, 9.81, depth + dz);
@@ -398,7 +388,6 @@ mod tests {
         // and it raises a density below its neighbour's
         let side = PairGeometry {
             r: Vector2::new(0.01, 0.0),
-            dist: 0.01,
             f: -1.0,
         };
         let d: f64 = diffusion(1.0, (999.0, 1001.0), 1000.0, 0.0, &g, &side, 1.0);

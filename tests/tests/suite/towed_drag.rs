@@ -1252,7 +1252,7 @@ fn towed_flow_separations<T: Real>() {
             let nf = inner
                 .of(a)
                 .iter()
-                .map(|p| p.dist.to_f64())
+                .map(|p| p.dist().to_f64())
                 .fold(f64::INFINITY, f64::min);
             min_ff = min_ff.min(nf);
             min_fb = min_fb.min(near_body);

@@ -62,7 +62,7 @@ fn pair_sets<T: Real, const D: usize>(list: &PairList<T, D>) -> Vec<Vec<(u32, Ve
                 .map(|p| {
                     let bits =
                         p.r.iter()
-                            .chain([&p.dist, &p.f])
+                            .chain([&p.dist(), &p.f])
                             .map(|c| c.to_f64().to_bits())
                             .collect();
                     (p.other, bits)
