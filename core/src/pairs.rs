@@ -3,11 +3,17 @@
 //!
 //! Before, each pass walked the cell grid itself and recomputed r, |r| and F(|r|) for every
 //! pair: the search and the kernel took about 70% of a step, and continuity and momentum did
-//! both at the same positions. A list stores, per pair, the neighbour's index, x_ab and
-//! F_ab = W'(r)/r (|x_ab| only where a term asks: [`Pair::dist`]), in the order the grid
-//! visits them, so every sum adds the same terms in the same order as the grid walk did:
-//! results are bitwise those of the walk, and do not depend on the thread count (each
-//! particle's list is built by one task, in grid order).
+//! both at the same positions. A list stores, per pair, the neighbour's index and
+//! F_ab = W'(r)/r, in the order the grid visits them, so every sum adds the same terms in the
+//! same order as the grid walk did: results are bitwise those of the walk, and do not depend
+//! on the thread count (each particle's list is built by one task, in grid order).
+//!
+//! x_ab is not stored: a pass reads the pairs through [`PairList::of`], which takes it again
+//! from the positions the list was built at, as x_a - x_b - shift (the periodic image's
+//! shift, kept per pair only in a chunk that has one), the same operations as the build and so
+//! the same bits. Every pass gathers b's velocity or volume anyway, and the positions sit
+//! beside them in the cache, while a stored x_ab made the list 2 to 2.5 times larger;
+//! once the lists outgrow the cache, the passes wait on the memory that streams them.
 //!
 //! With a skin (`skin`) the grid walk runs only now and then: it gathers every particle's
 //! candidates within the support plus the skin, and each step lists the pairs among them
@@ -29,7 +35,7 @@ const CHUNK_BITS: u32 = 6;
 /// Particles per chunk (and per build task).
 pub const CHUNK: usize = 1 << CHUNK_BITS;
 
-/// One pair a-b as a pass reads it.
+/// One pair a-b as a pass reads it ([`PairList::of`]).
 #[derive(Clone, Copy, Debug)]
 pub struct Pair<T: Real, const D: usize> {
     /// x_ab = x_a - x_b, with the periodic image of b next to a (m).
@@ -40,16 +46,6 @@ pub struct Pair<T: Real, const D: usize> {
     pub other: u32,
 }
 
-impl<T: Real, const D: usize> Default for Pair<T, D> {
-    fn default() -> Self {
-        Pair {
-            r: Vector::<T, D>::zeros(),
-            f: T::zero(),
-            other: 0,
-        }
-    }
-}
-
 impl<T: Real, const D: usize> Pair<T, D> {
     /// |x_ab|^2, as the grid walk computes it (the same value, bit for bit).
     #[inline(always)]
@@ -57,9 +53,7 @@ impl<T: Real, const D: usize> Pair<T, D> {
         self.r.norm_squared()
     }
 
-    /// |x_ab| (m), as the list's kernel took it: sqrt of [`Pair::r2`]. Not stored: only the
-    /// Riemann scheme's terms read it, and a pair list without it is a fifth smaller, which
-    /// the passes that stream it feel.
+    /// |x_ab| (m), as the list's kernel took it: sqrt of [`Pair::r2`].
     #[inline(always)]
     pub fn dist(&self) -> T {
         self.r2().sqrt()
@@ -72,19 +66,48 @@ impl<T: Real, const D: usize> Pair<T, D> {
     }
 }
 
+/// What the list keeps of a pair: F_ab and b.
+#[derive(Clone, Copy, Debug, Default)]
+struct Entry<T: Real> {
+    f: T,
+    other: u32,
+}
+
+/// A candidate in the compaction: |x_ab|^2, b, and the index of its image shift.
+#[derive(Clone, Copy, Debug, Default)]
+struct Slot<T: Real> {
+    r2: T,
+    other: u32,
+    img: u8,
+}
+
 #[derive(Clone, Debug, Default)]
 struct Chunk<T: Real, const D: usize> {
-    /// start[k]..start[k + 1] indexes `pairs` for the chunk's k-th particle.
+    /// start[k]..start[k + 1] indexes `entries` for the chunk's k-th particle.
     start: Vec<u32>,
-    pairs: Vec<Pair<T, D>>,
+    entries: Vec<Entry<T>>,
+    /// Per entry, the index into `pair_shifts` of its image shift; empty where the chunk
+    /// has no shift but zero (`pair_shifts.len() == 1`).
+    img: Vec<u8>,
+    /// Image shifts `img` indexes (the first is zero).
+    pair_shifts: Vec<Vector<T, D>>,
     /// Candidates of the particle being listed (reused; see `build`).
-    scratch: Vec<Pair<T, D>>,
+    scratch: Vec<Slot<T>>,
     /// Verlet candidates: cand_start[k]..cand_start[k + 1] indexes `cand` and `cand_img`.
     cand_start: Vec<u32>,
     cand: Vec<u32>,
     cand_img: Vec<u8>,
     /// Image shifts `cand_img` indexes (the first is zero).
     shifts: Vec<Vector<T, D>>,
+}
+
+/// The index of `shift` in `shifts`, added if new (at most 3^D shifts: a linear search).
+#[inline(always)]
+fn shift_index<T: Real, const D: usize>(shifts: &mut Vec<Vector<T, D>>, shift: Vector<T, D>) -> u8 {
+    shifts.iter().position(|s| *s == shift).unwrap_or_else(|| {
+        shifts.push(shift);
+        shifts.len() - 1
+    }) as u8
 }
 
 /// The set a list's neighbours come from.
@@ -109,7 +132,10 @@ impl<T: Real, const D: usize> Chunk<T, D> {
         let support2 = grid.support2();
         let n = xs.len();
         chunk.start.clear();
-        chunk.pairs.clear();
+        chunk.entries.clear();
+        chunk.img.clear();
+        chunk.pair_shifts.clear();
+        chunk.pair_shifts.push(Vector::<T, D>::zeros());
         chunk.start.push(0);
         let first = c * CHUNK;
         for (a, x) in xs
@@ -120,7 +146,7 @@ impl<T: Real, const D: usize> Chunk<T, D> {
         {
             // No candidate at all (most fluid particles in the wall grid): no walk.
             if !grid.reaches_any(x) {
-                chunk.start.push(chunk.pairs.len() as u32);
+                chunk.start.push(chunk.entries.len() as u32);
                 continue;
             }
             // Every candidate is written to the next free slot of `scratch`, and the
@@ -129,11 +155,13 @@ impl<T: Real, const D: usize> Chunk<T, D> {
             // in no order a branch predictor could learn.
             let mut kept = 0usize;
             let scratch = &mut chunk.scratch;
+            let shifts = &mut chunk.pair_shifts;
             let x = *x;
             grid.for_each_run(&x, |run, shift| {
                 if scratch.len() < kept + run.len() {
-                    scratch.resize(kept + run.len(), Pair::default());
+                    scratch.resize(kept + run.len(), Slot::default());
                 }
+                let img = shift_index(shifts, shift);
                 // Locals, so that the stores below cannot make the compiler reload
                 // them through the closure's references.
                 let slots = &mut scratch[kept..kept + run.len()];
@@ -144,53 +172,56 @@ impl<T: Real, const D: usize> Chunk<T, D> {
                     // x - (x_b + shift): the image of b next to x.
                     let r = x - others[b as usize] - shift;
                     let r2 = r.norm_squared();
-                    // `f` holds |x_ab|^2 until `close_particle` sets it.
-                    let slot = &mut slots[k];
-                    slot.r = r;
-                    slot.f = r2;
-                    slot.other = b;
+                    slots[k] = Slot { r2, other: b, img };
                     k += usize::from((r2 < support2) & (b != own));
                 }
                 kept += k;
             });
-            chunk.close_particle(kernel, kept);
+            // The walk's chunk keeps every pair's image (a shift may turn up only at the
+            // chunk's last particle); `of` reads them only where one is not zero.
+            chunk.close_particle(kernel, kept, true);
         }
     }
 
     /// Ends the list of the particle whose candidates fill the first `kept` slots of
-    /// `scratch` (with |x_ab|^2 in `f`, which this replaces by F_ab): the kernel for the kept
-    /// pairs only, in a loop without the cut-off that also copies them onto the chunk's list.
+    /// `scratch`: the kernel for the kept pairs only, in a loop without the cut-off, onto
+    /// the chunk's list, with their images where `with_img`.
     #[inline(always)]
-    fn close_particle<K: Kernel<T>>(&mut self, kernel: &K, kept: usize) {
-        self.pairs.extend(self.scratch[..kept].iter().map(|p| Pair {
-            f: kernel.f(p.f.sqrt()),
-            ..*p
+    fn close_particle<K: Kernel<T>>(&mut self, kernel: &K, kept: usize, with_img: bool) {
+        let slots = &self.scratch[..kept];
+        self.entries.extend(slots.iter().map(|s| Entry {
+            f: kernel.f(s.r2.sqrt()),
+            other: s.other,
         }));
-        self.start.push(self.pairs.len() as u32);
+        if with_img {
+            self.img.extend(slots.iter().map(|s| s.img));
+        }
+        self.start.push(self.entries.len() as u32);
     }
 }
 
-/// Writes every candidate b of `cand` (its image x_b + shift(j) for the j-th) to the next
-/// free slot of `slots` with r = x - (x_b + shift) and |r|^2 in `f` (for `close_particle`),
-/// keeping the slot only when the candidate lies strictly within `support2`: the branch-free
-/// compaction of [`Chunk::fill`]. Returns the number kept.
+/// Writes every candidate b of `cand` (its image x_b + shift(j) for the j-th, of index
+/// `img(j)`) to the next free slot of `slots` with |x - (x_b + shift)|^2, keeping the slot
+/// only when the candidate lies strictly within `support2`: the branch-free compaction of
+/// [`Chunk::fill`]. Returns the number kept.
 #[inline(always)]
 fn compact<T: Real, const D: usize>(
-    slots: &mut [Pair<T, D>],
+    slots: &mut [Slot<T>],
     x: Vector<T, D>,
     others: &[Vector<T, D>],
     cand: &[u32],
-    shift: impl Fn(usize) -> Vector<T, D>,
+    (shift, img): (impl Fn(usize) -> Vector<T, D>, impl Fn(usize) -> u8),
     support2: T,
 ) -> usize {
     let mut kept = 0usize;
     for (j, &b) in cand.iter().enumerate() {
         let r = x - others[b as usize] - shift(j);
         let r2 = r.norm_squared();
-        let slot = &mut slots[kept];
-        slot.r = r;
-        slot.f = r2;
-        slot.other = b;
+        slots[kept] = Slot {
+            r2,
+            other: b,
+            img: img(j),
+        };
         kept += usize::from(r2 < support2);
     }
     kept
@@ -220,11 +251,7 @@ impl<T: Real, const D: usize> Chunk<T, D> {
             if grid.reaches_any(x) {
                 let own = if same_set { a as u32 } else { u32::MAX };
                 grid.for_each_run(x, |run, shift| {
-                    // At most 3^D shifts: a linear search per run.
-                    let k = shifts.iter().position(|s| *s == shift).unwrap_or_else(|| {
-                        shifts.push(shift);
-                        shifts.len() - 1
-                    }) as u8;
+                    let k = shift_index(shifts, shift);
                     for &b in run {
                         let r = x - others[b as usize] - shift;
                         if r.norm_squared() < reach2 && b != own {
@@ -251,18 +278,21 @@ impl<T: Real, const D: usize> Chunk<T, D> {
         support2: T,
     ) {
         self.start.clear();
-        self.pairs.clear();
+        self.entries.clear();
+        self.img.clear();
+        self.pair_shifts.clone_from(&self.shifts);
         self.start.push(0);
         let first = c * CHUNK;
         let count = self.cand_start.len().saturating_sub(1);
         // Without a periodic image (most chunks) the shift is zero, and x - x_b - 0 is
-        // x - x_b to the bit: the loop leaves out the shift's lookup.
+        // x - x_b to the bit: the loop leaves out the shift's lookup, and the list its
+        // images.
         let unshifted = self.shifts.len() == 1;
         for k in 0..count {
             let x = xs[first + k];
             let (s, e) = (self.cand_start[k] as usize, self.cand_start[k + 1] as usize);
             if self.scratch.len() < e - s {
-                self.scratch.resize(e - s, Pair::default());
+                self.scratch.resize(e - s, Slot::default());
             }
             let slots = &mut self.scratch[..e - s];
             let cand = &self.cand[s..e];
@@ -272,7 +302,7 @@ impl<T: Real, const D: usize> Chunk<T, D> {
                     x,
                     others,
                     cand,
-                    |_| Vector::<T, D>::zeros(),
+                    (|_| Vector::<T, D>::zeros(), |_| 0),
                     support2,
                 )
             } else {
@@ -282,14 +312,57 @@ impl<T: Real, const D: usize> Chunk<T, D> {
                     x,
                     others,
                     cand,
-                    |j| shifts[img[j] as usize],
+                    (|j| shifts[img[j] as usize], |j| img[j]),
                     support2,
                 )
             };
-            self.close_particle(kernel, kept);
+            self.close_particle(kernel, kept, !unshifted);
         }
     }
 }
+
+/// The pairs of one particle, as [`PairList::of`] gives them: x_ab taken again from the
+/// positions, F_ab and b from the list.
+#[derive(Clone, Debug)]
+pub struct Pairs<'a, T: Real, const D: usize> {
+    entries: std::slice::Iter<'a, Entry<T>>,
+    /// The entries' images, or empty where every shift is zero.
+    img: &'a [u8],
+    shifts: &'a [Vector<T, D>],
+    x: Vector<T, D>,
+    others: &'a [Vector<T, D>],
+    /// Index of the next entry.
+    j: usize,
+}
+
+impl<T: Real, const D: usize> Iterator for Pairs<'_, T, D> {
+    type Item = Pair<T, D>;
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<Pair<T, D>> {
+        let e = self.entries.next()?;
+        let xb = self.others[e.other as usize];
+        // The build's x - (x_b + shift), operation for operation.
+        let r = if self.img.is_empty() {
+            self.x - xb
+        } else {
+            self.x - xb - self.shifts[self.img[self.j] as usize]
+        };
+        self.j += 1;
+        Some(Pair {
+            r,
+            f: e.f,
+            other: e.other,
+        })
+    }
+
+    #[inline(always)]
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        self.entries.size_hint()
+    }
+}
+
+impl<T: Real, const D: usize> ExactSizeIterator for Pairs<'_, T, D> {}
 
 /// The pairs of one particle set (the fluid) with another (the fluid itself, or the walls)
 /// within the kernel support.
@@ -419,12 +492,41 @@ impl<T: Real, const D: usize> PairList<T, D> {
         self.chunks.resize_with(n.div_ceil(CHUNK), Default::default);
     }
 
-    /// The pairs of particle `a`.
+    /// The pairs of particle `a`, at `x_a` (its position when the list was built) with
+    /// `others`, the set the list was built with at the same positions: x_ab comes from
+    /// them.
     #[inline(always)]
-    pub fn of(&self, a: usize) -> &[Pair<T, D>] {
+    pub fn of<'a>(
+        &'a self,
+        a: usize,
+        x_a: Vector<T, D>,
+        others: &'a [Vector<T, D>],
+    ) -> Pairs<'a, T, D> {
         let chunk = &self.chunks[a >> CHUNK_BITS];
         let k = a & (CHUNK - 1);
-        &chunk.pairs[chunk.start[k] as usize..chunk.start[k + 1] as usize]
+        let (s, e) = (chunk.start[k] as usize, chunk.start[k + 1] as usize);
+        Pairs {
+            entries: chunk.entries[s..e].iter(),
+            img: if chunk.pair_shifts.len() > 1 {
+                &chunk.img[s..e]
+            } else {
+                &[]
+            },
+            shifts: &chunk.pair_shifts,
+            x: x_a,
+            others,
+            j: 0,
+        }
+    }
+
+    /// The indices b of particle `a`'s pairs.
+    #[inline(always)]
+    pub fn others_of(&self, a: usize) -> impl Iterator<Item = usize> + '_ {
+        let chunk = &self.chunks[a >> CHUNK_BITS];
+        let k = a & (CHUNK - 1);
+        chunk.entries[chunk.start[k] as usize..chunk.start[k + 1] as usize]
+            .iter()
+            .map(|e| e.other as usize)
     }
 
     /// Number of particles the list was built for.
@@ -439,7 +541,7 @@ impl<T: Real, const D: usize> PairList<T, D> {
 
     /// Number of pairs.
     pub fn pairs(&self) -> usize {
-        self.chunks.iter().map(|c| c.pairs.len()).sum()
+        self.chunks.iter().map(|c| c.entries.len()).sum()
     }
 
     /// Bytes the list holds (its buffers' capacities, the build's scratch and the Verlet
@@ -448,11 +550,14 @@ impl<T: Real, const D: usize> PairList<T, D> {
         self.chunks
             .iter()
             .map(|c| {
-                (c.pairs.capacity() + c.scratch.capacity()) * std::mem::size_of::<Pair<T, D>>()
+                c.entries.capacity() * std::mem::size_of::<Entry<T>>()
+                    + c.scratch.capacity() * std::mem::size_of::<Slot<T>>()
                     + (c.start.capacity() + c.cand_start.capacity() + c.cand.capacity())
                         * std::mem::size_of::<u32>()
+                    + c.img.capacity()
                     + c.cand_img.capacity()
-                    + c.shifts.capacity() * std::mem::size_of::<Vector<T, D>>()
+                    + (c.shifts.capacity() + c.pair_shifts.capacity())
+                        * std::mem::size_of::<Vector<T, D>>()
             })
             .sum()
     }
@@ -496,7 +601,7 @@ mod tests {
                     walk.push((b, r, r2));
                 }
             });
-            let got = list.of(a);
+            let got: Vec<_> = list.of(a, *x, &xs).collect();
             assert_eq!(got.len(), walk.len(), "particle {a}");
             for (p, (b, r, r2)) in got.iter().zip(&walk) {
                 assert_eq!(p.b(), *b);
@@ -508,11 +613,11 @@ mod tests {
             count += walk.len();
         }
         assert_eq!(list.pairs(), count);
-        assert!(list.bytes() >= count * std::mem::size_of::<Pair<T, D>>());
+        assert!(list.bytes() >= count * std::mem::size_of::<Entry<T>>());
         // A rebuild for fewer particles drops the rest.
         list.build(&kernel, &xs[..10], &grid, &xs, true);
         assert_eq!(list.len(), 10);
-        assert_eq!(list.of(9).len(), {
+        assert_eq!(list.of(9, xs[9], &xs).len(), {
             let mut n = 0;
             grid.for_each_neighbour(&xs[9], &xs, |b, _, _| n += usize::from(b != 9));
             n
@@ -539,12 +644,14 @@ mod tests {
         let (mut skipping, mut walking) = (PairList::default(), PairList::default());
         skipping.build(&kernel, &xs, &reach_grid, &slab, false);
         walking.build(&kernel, &xs, &wall_grid, &slab, false);
-        let near = (0..xs.len()).filter(|&a| !walking.of(a).is_empty()).count();
+        let near = (0..xs.len())
+            .filter(|&a| walking.others_of(a).next().is_some())
+            .count();
         assert!(near > 0 && near < xs.len(), "{near} of {}", xs.len());
-        for a in 0..xs.len() {
-            let (p, q) = (skipping.of(a), walking.of(a));
+        for (a, &x) in xs.iter().enumerate() {
+            let (p, q) = (skipping.of(a, x, &slab), walking.of(a, x, &slab));
             assert_eq!(p.len(), q.len());
-            for (p, q) in p.iter().zip(q) {
+            for (p, q) in p.zip(q) {
                 assert_eq!((p.b(), p.r, p.f), (q.b(), q.r, q.f));
             }
         }
@@ -556,10 +663,10 @@ mod tests {
         alone.build(&kernel, &xs, &wall_grid, &walls, false);
         assert!(contact.pairs() > 0);
         for a in 0..xs.len() {
-            for (two, one) in [(&inner, &list), (&contact, &alone)] {
-                let (p, q) = (two.of(a), one.of(a));
+            for (two, one, others) in [(&inner, &list, &xs), (&contact, &alone, &walls)] {
+                let (p, q) = (two.of(a, xs[a], others), one.of(a, xs[a], others));
                 assert_eq!(p.len(), q.len());
-                for (p, q) in p.iter().zip(q) {
+                for (p, q) in p.zip(q) {
                     assert_eq!((p.b(), p.r, p.f), (q.b(), q.r, q.f));
                 }
             }

@@ -58,7 +58,7 @@ pub fn run<T: Real, const D: usize, const DIFFUSION: u8, const DUMMY: bool, cons
             let rho0 = c.rho0[mat_a as usize];
             let mut d = T::zero();
             let mut sums = ShiftSums::<T, D>::default();
-            for p in inner.pairs.of(a) {
+            for p in inner.pairs.of(a, fluid.pos[a], fluid.pos) {
                 let (b, r, f) = (p.b(), p.r, p.f);
                 let vol_b = fluid.vol[b];
                 d += pair::continuity(rho_a, vol_b, &(va - fluid.vel[b]), f, &r);
@@ -92,7 +92,7 @@ pub fn run<T: Real, const D: usize, const DIFFUSION: u8, const DUMMY: bool, cons
                 }
             }
             if DUMMY || SHIFT {
-                for p in contact.pairs.of(a) {
+                for p in contact.pairs.of(a, fluid.pos[a], walls.pos) {
                     let (w, r, f) = (p.b(), p.r, p.f);
                     let vol_w = walls.vol[w];
                     if DUMMY {

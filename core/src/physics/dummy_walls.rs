@@ -65,8 +65,8 @@ pub fn run<T: Real, K: Kernel<T>, const D: usize>(
         .into_par_iter()
         .with_min_len(MIN_CHUNK)
         .for_each(|a| {
-            for p in contact.of(a) {
-                near[p.b()].store(true, Ordering::Relaxed);
+            for w in contact.others_of(a) {
+                near[w].store(true, Ordering::Relaxed);
             }
         });
     let WallParticles {

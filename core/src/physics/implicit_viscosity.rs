@@ -181,7 +181,7 @@ fn assemble<T: Real, const D: usize, const MODE: u8>(
                 for (r, v) in rhs.iter_mut().zip(fluid.vel[a].iter()) {
                     *r = m_a * v.to_f64();
                 }
-                for p in inner.pairs.of(a) {
+                for p in inner.pairs.of(a, fluid.pos[a], fluid.pos) {
                     let (b, f, r2) = (p.b(), p.f, p.r2());
                     let mu = mu_sum::<T, MODE>(mu_a, fluid.visc[b], fluid.material[b] == mat_a);
                     let rate = pair::laminar_rate(fluid.vol[b], mu, inv_rho_a, f, r2, inv_r2e(r2));
@@ -193,7 +193,7 @@ fn assemble<T: Real, const D: usize, const MODE: u8>(
                         *s += k.abs() * v.to_f64().abs();
                     }
                 }
-                for p in contact.pairs.of(a) {
+                for p in contact.pairs.of(a, fluid.pos[a], walls.pos) {
                     let (w, f, r2) = (p.b(), p.f, p.r2());
                     let rate = pair::laminar_rate(
                         walls.vol[w],

@@ -137,7 +137,7 @@ pub fn run<T: Real, const D: usize, const LAMINAR: u8, const SCHEME: u8, const D
             let mu_a = fluid.visc[a];
             let mat_a = fluid.material[a];
             let mut acc = c.gravity - c.pressure_gradient * inv_rho_a;
-            for p in inner.pairs.of(a) {
+            for p in inner.pairs.of(a, fluid.pos[a], fluid.pos) {
                 let (b, r, f) = (p.b(), p.r, p.f);
                 let vol_b = fluid.vol[b];
                 let v_ab = va - fluid.vel[b];
@@ -187,7 +187,7 @@ pub fn run<T: Real, const D: usize, const LAMINAR: u8, const SCHEME: u8, const D
                     }
                 }
             }
-            for p in contact.pairs.of(a) {
+            for p in contact.pairs.of(a, fluid.pos[a], walls.pos) {
                 let (w, r) = (p.b(), p.r);
                 // No-slip: the wall particle's viscous velocity (its own for repulsive walls).
                 let pair = WallPair {
@@ -242,12 +242,12 @@ fn own_pressure_correction<T: Real, const D: usize, const DUMMY: bool>(
     let (fluid, walls) = (inner.fluid, contact.walls);
     let mut grad = Vector::<T, D>::zeros();
     let mut fill = T::zero();
-    for p in inner.pairs.of(a) {
+    for p in inner.pairs.of(a, fluid.pos[a], fluid.pos) {
         let vol_f = fluid.vol[p.b()] * p.f;
         grad += p.r * vol_f;
         fill -= vol_f * p.r2();
     }
-    for p in contact.pairs.of(a) {
+    for p in contact.pairs.of(a, fluid.pos[a], walls.pos) {
         let w = p.b();
         let vol_f = walls.vol[w] * p.f;
         // Only the wall particles whose pressure term ran fill the kernel: a repulsive wall,

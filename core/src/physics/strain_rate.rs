@@ -160,11 +160,11 @@ pub fn run<T: Real, const D: usize>(
         .for_each(|(a, (g_out, mu_out))| {
             let va = fluid.vel[a];
             let mut l = SMatrix::<T, D, D>::zeros();
-            for p in inner.pairs.of(a) {
+            for p in inner.pairs.of(a, fluid.pos[a], fluid.pos) {
                 let b = p.b();
                 l += (fluid.vel[b] - va) * (p.r * (fluid.vol[b] * p.f)).transpose();
             }
-            for p in contact.pairs.of(a) {
+            for p in contact.pairs.of(a, fluid.pos[a], walls.pos) {
                 let w = p.b();
                 l += (walls.vel_visc[w] - va) * (p.r * (walls.vol[w] * p.f)).transpose();
             }
@@ -181,8 +181,7 @@ pub fn run<T: Real, const D: usize>(
                         fr.g_down,
                         inner
                             .pairs
-                            .of(a)
-                            .iter()
+                            .of(a, fluid.pos[a], fluid.pos)
                             .filter(|p| fluid.material[p.b()] == mat_a)
                             .map(|p| {
                                 let b = p.b();

@@ -1250,8 +1250,7 @@ fn towed_flow_separations<T: Real>() {
             }
             n += 1;
             let nf = inner
-                .of(a)
-                .iter()
+                .of(a, x, &sim.fluid.pos)
                 .map(|p| p.dist().to_f64())
                 .fold(f64::INFINITY, f64::min);
             min_ff = min_ff.min(nf);

@@ -52,13 +52,17 @@ fn tank(dim: usize, periodic: bool) -> Scene {
     }
 }
 
-/// Every particle's pairs as a sorted list of (neighbour, x_ab and F_ab to the bit).
-fn pair_sets<T: Real, const D: usize>(list: &PairList<T, D>) -> Vec<Vec<(u32, Vec<u64>)>> {
+/// Every particle's pairs as a sorted list of (neighbour, x_ab and F_ab to the bit), x_ab
+/// taken with each pair's periodic image as the list keeps it: the fluid `xs` with `others`.
+fn pair_sets<T: Real, const D: usize>(
+    list: &PairList<T, D>,
+    xs: &[slidewave_core::real::Vector<T, D>],
+    others: &[slidewave_core::real::Vector<T, D>],
+) -> Vec<Vec<(u32, Vec<u64>)>> {
     (0..list.len())
         .map(|a| {
             let mut v: Vec<(u32, Vec<u64>)> = list
-                .of(a)
-                .iter()
+                .of(a, xs[a], others)
                 .map(|p| {
                     let bits =
                         p.r.iter()
@@ -96,14 +100,14 @@ fn refreshed_lists_are_the_walks<T: Real, const D: usize>(periodic: bool, steps:
         let (inner, contact) = sim.walked_pair_lists();
         let (refreshed, refreshed_contact) = sim.pair_lists();
         assert_eq!(
-            pair_sets(refreshed),
-            pair_sets(&inner),
+            pair_sets(refreshed, &sim.fluid.pos, &sim.fluid.pos),
+            pair_sets(&inner, &sim.fluid.pos, &sim.fluid.pos),
             "fluid pairs, step {}",
             sim.steps
         );
         assert_eq!(
-            pair_sets(refreshed_contact),
-            pair_sets(&contact),
+            pair_sets(refreshed_contact, &sim.fluid.pos, &sim.walls.pos),
+            pair_sets(&contact, &sim.fluid.pos, &sim.walls.pos),
             "wall pairs, step {}",
             sim.steps
         );
