@@ -502,13 +502,11 @@ impl<T: Real, const D: usize> PairList<T, D> {
         x_a: Vector<T, D>,
         others: &'a [Vector<T, D>],
     ) -> Pairs<'a, T, D> {
-        let chunk = &self.chunks[a >> CHUNK_BITS];
-        let k = a & (CHUNK - 1);
-        let (s, e) = (chunk.start[k] as usize, chunk.start[k + 1] as usize);
+        let (chunk, span) = self.span(a);
         Pairs {
-            entries: chunk.entries[s..e].iter(),
+            entries: chunk.entries[span.clone()].iter(),
             img: if chunk.pair_shifts.len() > 1 {
-                &chunk.img[s..e]
+                &chunk.img[span]
             } else {
                 &[]
             },
@@ -522,11 +520,16 @@ impl<T: Real, const D: usize> PairList<T, D> {
     /// The indices b of particle `a`'s pairs.
     #[inline(always)]
     pub fn others_of(&self, a: usize) -> impl Iterator<Item = usize> + '_ {
+        let (chunk, span) = self.span(a);
+        chunk.entries[span].iter().map(|e| e.other as usize)
+    }
+
+    /// Particle `a`'s chunk and the range of its entries there.
+    #[inline(always)]
+    fn span(&self, a: usize) -> (&Chunk<T, D>, std::ops::Range<usize>) {
         let chunk = &self.chunks[a >> CHUNK_BITS];
         let k = a & (CHUNK - 1);
-        chunk.entries[chunk.start[k] as usize..chunk.start[k + 1] as usize]
-            .iter()
-            .map(|e| e.other as usize)
+        (chunk, chunk.start[k] as usize..chunk.start[k + 1] as usize)
     }
 
     /// Number of particles the list was built for.
