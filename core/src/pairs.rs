@@ -326,13 +326,11 @@ impl<T: Real, const D: usize> Chunk<T, D> {
 #[derive(Clone, Debug)]
 pub struct Pairs<'a, T: Real, const D: usize> {
     entries: std::slice::Iter<'a, Entry<T>>,
-    /// The entries' images, or empty where every shift is zero.
-    img: &'a [u8],
+    /// The entries' images, in step with `entries`, or empty where every shift is zero.
+    img: std::slice::Iter<'a, u8>,
     shifts: &'a [Vector<T, D>],
     x: Vector<T, D>,
     others: &'a [Vector<T, D>],
-    /// Index of the next entry.
-    j: usize,
 }
 
 impl<T: Real, const D: usize> Iterator for Pairs<'_, T, D> {
@@ -343,12 +341,10 @@ impl<T: Real, const D: usize> Iterator for Pairs<'_, T, D> {
         let e = self.entries.next()?;
         let xb = self.others[e.other as usize];
         // The build's x - (x_b + shift), operation for operation.
-        let r = if self.img.is_empty() {
-            self.x - xb
-        } else {
-            self.x - xb - self.shifts[self.img[self.j] as usize]
+        let r = match self.img.next() {
+            Some(&k) => self.x - xb - self.shifts[k as usize],
+            None => self.x - xb,
         };
-        self.j += 1;
         Some(Pair {
             r,
             f: e.f,
@@ -506,14 +502,13 @@ impl<T: Real, const D: usize> PairList<T, D> {
         Pairs {
             entries: chunk.entries[span.clone()].iter(),
             img: if chunk.pair_shifts.len() > 1 {
-                &chunk.img[span]
+                chunk.img[span].iter()
             } else {
-                &[]
+                [].iter()
             },
             shifts: &chunk.pair_shifts,
             x: x_a,
             others,
-            j: 0,
         }
     }
 
