@@ -5,9 +5,13 @@
 //!
 //! Timings on a shared machine drift by 10-30% over minutes, so a speed-up is only worth the
 //! ratio of runs made side by side. `--rounds N` runs every row N times, round by round (row
-//! 1, row 2, ..., then row 1 again), and reports the median. `--baseline-binary BIN` runs
+//! 1, row 2, ..., then row 1 again), and reports the median beside the slowest and fastest
+//! round, so that a reader sees how far the machine moved. `--baseline-binary BIN` runs
 //! another build's `bench` (any version with `--csv`) for the same row right before each of
-//! this build's runs, so both see the same machine, and prints the ratios of the medians.
+//! this build's runs, so both see the same machine, and prints the ratios of the medians and
+//! the median and range of the round-by-round ratios (each round against the baseline run
+//! just before it). The output and the JSON name the machine: the CPU with its family and
+//! model numbers, and the logical CPUs.
 //! `--baseline FILE` compares with a stored `--json` or `--csv` of an earlier bench instead
 //! (not interleaved: the output says so).
 
@@ -83,6 +87,10 @@ pub struct Row {
     /// from earlier versions' benches).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub step_phases: Option<PhaseReport>,
+    /// particle-steps/s of every round, in the order they ran (this build's runs with more
+    /// than one round; not in the CSV): the spread the median hides.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rounds_particle_steps_per_s: Vec<f64>,
 }
 
 fn two() -> usize {
@@ -107,6 +115,9 @@ pub struct Report {
     pub until_s: f64,
     /// Runs per row.
     pub rounds: usize,
+    /// The machine it ran on ([`machine`]; absent from earlier versions' benches).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub machine: Option<String>,
     /// The rows.
     pub rows: Vec<Row>,
 }
@@ -164,6 +175,8 @@ pub fn run(grid: &Grid, s: &Settings<'_>) -> ExitCode {
         }
     }
     let rows: Vec<Row> = ours.iter().map(|r| median(r)).collect();
+    let machine = machine();
+    println!("machine: {machine}\n");
     print_table(&rows, until);
     print_phases(&rows);
     let baseline: Option<(Vec<Row>, &str)> = if s.baseline_binary.is_some() {
@@ -180,9 +193,14 @@ pub fn run(grid: &Grid, s: &Settings<'_>) -> ExitCode {
         })
     };
     if let Some((base, what)) = &baseline {
-        print_ratios(&rows, base, what);
+        let paired: Vec<Option<(f64, f64, f64)>> = ours
+            .iter()
+            .zip(&theirs)
+            .map(|(a, b)| paired_ratios(a, b))
+            .collect();
+        print_ratios(&rows, base, &paired, what);
     }
-    if let Err(e) = write_outputs(&rows, until, s) {
+    if let Err(e) = write_outputs(&rows, until, &machine, s) {
         eprintln!("error: {e}");
         return ExitCode::from(1);
     }
@@ -222,6 +240,7 @@ fn run_one(
                 simulated_s_per_wall_s: speed(until, r.wall_seconds),
                 front_m: o.front,
                 step_phases: Some(r.step_phases),
+                rounds_particle_steps_per_s: Vec::new(),
             })
         }
         Err(SolveError::Build(e)) => {
@@ -298,21 +317,88 @@ fn precision_name(p: Precision) -> &'static str {
 }
 
 /// The row of the median wall time, the slower of the middle two for an even count (the
-/// rounds of one row take the same steps).
+/// rounds of one row take the same steps), with every round's particle-steps/s when there
+/// is more than one.
 fn median(runs: &[Row]) -> Row {
     let mut sorted = runs.to_vec();
     sorted.sort_by(|a, b| a.wall_s.total_cmp(&b.wall_s));
-    sorted[sorted.len() / 2].clone()
+    let mut row = sorted[sorted.len() / 2].clone();
+    if runs.len() > 1 {
+        row.rounds_particle_steps_per_s = runs.iter().map(|r| r.particle_steps_per_s).collect();
+    }
+    row
+}
+
+/// The median, smallest and largest of the round-by-round ratios ours / theirs of
+/// particle-steps/s, where round i of the baseline binary ran right before round i of this
+/// build: each ratio sees the machine as it was for that pair, so the drift between rounds
+/// cancels in it, which the ratio of the two medians does not promise. None without pairs.
+fn paired_ratios(ours: &[Row], theirs: &[Row]) -> Option<(f64, f64, f64)> {
+    let mut r: Vec<f64> = ours
+        .iter()
+        .zip(theirs)
+        .filter(|(_, b)| b.particle_steps_per_s > 0.0)
+        .map(|(a, b)| a.particle_steps_per_s / b.particle_steps_per_s)
+        .collect();
+    if r.is_empty() {
+        return None;
+    }
+    r.sort_by(f64::total_cmp);
+    // The lower of the middle two for an even count, as `median` takes the slower run.
+    Some((r[(r.len() - 1) / 2], r[0], r[r.len() - 1]))
+}
+
+/// What the bench ran on: the CPU's model name with its family and model numbers (a
+/// virtual machine may name only the vendor: "AMD EPYC" covers six generations), and the
+/// logical CPUs this process may use. Read from `/proc/cpuinfo` where there is one.
+pub fn machine() -> String {
+    let cpus = std::thread::available_parallelism().map_or(0, |n| n.get());
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| cpu_of(&t))
+        .unwrap_or_else(|| format!("{} CPU", std::env::consts::ARCH));
+    format!("{cpu}, {cpus} logical CPUs")
+}
+
+/// The first processor's "model name", "cpu family" and "model" from `/proc/cpuinfo` text.
+fn cpu_of(cpuinfo: &str) -> Option<String> {
+    let field = |key: &str| {
+        cpuinfo.lines().find_map(|l| {
+            let (k, v) = l.split_once(':')?;
+            (k.trim() == key).then(|| v.trim().to_string())
+        })
+    };
+    let name = field("model name")?;
+    Some(match (field("cpu family"), field("model")) {
+        (Some(f), Some(m)) => format!("{name} (family {f}, model {m})"),
+        _ => name,
+    })
 }
 
 fn print_table(rows: &[Row], until: f64) {
     println!(
-        "| case | dp (m) | precision | threads | particles (fluid + wall) | steps | wall s | particle-steps/s | simulated s / wall s | front at {until} s (m) |"
+        "| case | dp (m) | precision | threads | particles (fluid + wall) | steps | wall s | particle-steps/s | simulated s / wall s | front at {until} s (m) | particle-steps/s over the rounds |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
+        let spread = match r
+            .rounds_particle_steps_per_s
+            .iter()
+            .copied()
+            .reduce(f64::min)
+        {
+            Some(lo) => {
+                let hi = r
+                    .rounds_particle_steps_per_s
+                    .iter()
+                    .copied()
+                    .fold(lo, f64::max);
+                format!("{lo:.3e} to {hi:.3e}")
+            }
+            None => "one round".to_string(),
+        };
         println!(
-            "| {}D | {} | {} | {} | {} + {} | {} | {:.2} | {:.3e} | {:.4} | {:.3} |",
+            "| {}D | {} | {} | {} | {} + {} | {} | {:.2} | {:.3e} | {:.4} | {:.3} | {spread} |",
             r.dimension,
             r.spacing_m,
             r.precision,
@@ -367,17 +453,22 @@ fn print_phases(rows: &[Row]) {
 }
 
 /// Ratios of this build's rows to the baseline's matching rows (same dimension, spacing,
-/// precision and threads): > 1 is faster.
-fn print_ratios(rows: &[Row], base: &[Row], what: &str) {
+/// precision and threads): > 1 is faster. `paired[k]`, for row k, holds the median and range
+/// of its round-by-round ratios ([`paired_ratios`]) when the baseline ran interleaved.
+fn print_ratios(rows: &[Row], base: &[Row], paired: &[Option<(f64, f64, f64)>], what: &str) {
     println!("\nagainst {what}:");
     println!(
-        "| case | dp (m) | precision | threads | particle-steps/s ratio | simulated s / wall s ratio | steps (baseline) | front change (spacings) |"
+        "| case | dp (m) | precision | threads | particle-steps/s ratio | simulated s / wall s ratio | steps (baseline) | front change (spacings) | paired rounds: median (range) |"
     );
-    println!("|---|---|---|---|---|---|---|---|");
-    for r in rows {
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for (k, r) in rows.iter().enumerate() {
+        let pairs = match paired.get(k).copied().flatten() {
+            Some((m, lo, hi)) => format!("{m:.3} ({lo:.3} to {hi:.3})"),
+            None => "not interleaved".to_string(),
+        };
         match base.iter().find(|b| b.same_case(r)) {
             Some(b) => println!(
-                "| {}D | {} | {} | {} | {:.3} | {:.3} | {} ({}) | {:+.3} |",
+                "| {}D | {} | {} | {} | {:.3} | {:.3} | {} ({}) | {:+.3} | {pairs} |",
                 r.dimension,
                 r.spacing_m,
                 r.precision,
@@ -395,14 +486,14 @@ fn print_ratios(rows: &[Row], base: &[Row], what: &str) {
                 (r.front_m - b.front_m) / r.spacing_m
             ),
             None => println!(
-                "| {}D | {} | {} | {} | no baseline row | | | |",
+                "| {}D | {} | {} | {} | no baseline row | | | | |",
                 r.dimension, r.spacing_m, r.precision, r.threads
             ),
         }
     }
 }
 
-fn write_outputs(rows: &[Row], until: f64, s: &Settings<'_>) -> Result<(), String> {
+fn write_outputs(rows: &[Row], until: f64, machine: &str, s: &Settings<'_>) -> Result<(), String> {
     if let Some(path) = s.csv {
         let mut text = String::from(CSV_HEADER);
         text.push('\n');
@@ -429,6 +520,7 @@ fn write_outputs(rows: &[Row], until: f64, s: &Settings<'_>) -> Result<(), Strin
             version: env!("CARGO_PKG_VERSION").to_string(),
             until_s: until,
             rounds: s.rounds.max(1),
+            machine: Some(machine.to_string()),
             rows: rows.to_vec(),
         };
         let text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
@@ -522,6 +614,7 @@ fn read_csv_text(text: &str) -> Result<Vec<Row>, String> {
             simulated_s_per_wall_s: 0.0,
             front_m: num(8)?,
             step_phases: None,
+            rounds_particle_steps_per_s: Vec::new(),
         });
     }
     Ok(rows)
@@ -550,14 +643,53 @@ mod tests {
                 steps_s: 0.9 * wall,
                 ..PhaseReport::default()
             }),
+            rounds_particle_steps_per_s: Vec::new(),
         }
     }
 
     #[test]
     fn the_median_is_the_middle_run() {
         let runs = [row(7.0), row(5.0), row(6.0)];
-        assert_eq!(median(&runs).wall_s, 6.0);
-        assert_eq!(median(&runs[..1]).wall_s, 7.0);
+        let m = median(&runs);
+        assert_eq!(m.wall_s, 6.0);
+        // Every round's figure, in the order the rounds ran.
+        let each: Vec<f64> = runs.iter().map(|r| r.particle_steps_per_s).collect();
+        assert_eq!(m.rounds_particle_steps_per_s, each);
+        let one = median(&runs[..1]);
+        assert_eq!(one.wall_s, 7.0);
+        assert!(one.rounds_particle_steps_per_s.is_empty());
+    }
+
+    #[test]
+    fn paired_ratios_take_each_round_against_its_own_baseline_run() {
+        // The machine slows by half in round 2: both builds see it, the ratio does not.
+        let ours = [row(4.0), row(8.0), row(4.4)];
+        let theirs = [row(5.0), row(10.0), row(4.4)];
+        let (m, lo, hi) = paired_ratios(&ours, &theirs).expect("pairs");
+        assert!((m - 1.25).abs() < 1e-12, "{m}");
+        assert!(
+            (lo - 1.0).abs() < 1e-12 && (hi - 1.25).abs() < 1e-12,
+            "{lo} {hi}"
+        );
+        // An even count takes the lower middle ratio.
+        let (m, _, _) = paired_ratios(&ours[..2], &[row(5.0), row(9.0)]).expect("pairs");
+        assert!((m - 9.0 / 8.0).abs() < 1e-12, "{m}");
+        assert_eq!(paired_ratios(&ours, &[]), None);
+    }
+
+    #[test]
+    fn the_machine_names_the_cpu_generation() {
+        let text = "processor\t: 0\nvendor_id\t: AuthenticAMD\ncpu family\t: 26\nmodel\t\t: 2\nmodel name\t: AMD EPYC\n\nprocessor\t: 1\nmodel name\t: other\n";
+        assert_eq!(
+            cpu_of(text).as_deref(),
+            Some("AMD EPYC (family 26, model 2)")
+        );
+        assert_eq!(
+            cpu_of("model name : Some CPU\n").as_deref(),
+            Some("Some CPU")
+        );
+        assert_eq!(cpu_of("processor : 0\n"), None);
+        assert!(machine().contains("logical CPUs"));
     }
 
     #[test]
@@ -581,6 +713,7 @@ mod tests {
             version: "x".into(),
             until_s: 0.2,
             rounds: 3,
+            machine: None,
             rows: vec![row(5.0)],
         };
         let dir = std::env::temp_dir().join(format!("slidewave-bench-test-{}", std::process::id()));

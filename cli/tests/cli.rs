@@ -485,6 +485,21 @@ fn bench_compares_with_a_stored_bench_and_with_another_build() {
     assert_eq!(row["precision"], "f64");
     assert_eq!(report["rounds"], 2);
     assert!(row["simulated_s_per_wall_s"].as_f64().expect("number") > 0.0);
+    // Both rounds' figures beside the median, and the machine they ran on.
+    let each = row["rounds_particle_steps_per_s"]
+        .as_array()
+        .expect("rounds");
+    assert_eq!(each.len(), 2, "{row}");
+    assert!(
+        each.iter().all(|v| v.as_f64().is_some_and(|v| v > 0.0)),
+        "{row}"
+    );
+    assert!(
+        report["machine"]
+            .as_str()
+            .is_some_and(|m| m.contains("logical CPUs")),
+        "{report}"
+    );
     for baseline in [
         vec!["--baseline".to_string(), json.display().to_string()],
         vec![
@@ -508,6 +523,10 @@ fn bench_compares_with_a_stored_bench_and_with_another_build() {
             .unwrap_or_else(|| panic!("no ratio row in:\n{text}"));
         let steps = row["steps"].as_u64().expect("steps");
         assert!(line.contains(&format!("| {steps} ({steps}) |")), "{line}");
+        // Round-by-round ratios exist only where the baseline ran beside this build.
+        let interleaved = baseline[0] == "--baseline-binary";
+        assert_eq!(line.contains("not interleaved"), !interleaved, "{line}");
+        assert!(text.starts_with("machine: "), "{text}");
     }
     let out = bin()
         .arg("bench")
