@@ -35,7 +35,7 @@
 # what would bring the ideal flow's start (1.33 m/s2 at d = 120 mm) to the law's a0.
 scenario "enet-grilli-2007-d120"
 dimension 3
-spacing 0.03 m           # coarse: the slide is 2.7 spacings thick; 0.04 m goes unstable
+spacing 0.03 m           # coarse: the slide is 2.7 spacings thick (2 at 0.04 m, which runs too)
 duration 2.0 s
 
 let theta = 15 deg
