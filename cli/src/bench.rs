@@ -381,20 +381,12 @@ fn print_table(rows: &[Row], until: f64) {
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
-        let spread = match r
-            .rounds_particle_steps_per_s
-            .iter()
-            .copied()
-            .reduce(f64::min)
-        {
-            Some(lo) => {
-                let hi = r
-                    .rounds_particle_steps_per_s
-                    .iter()
-                    .copied()
-                    .fold(lo, f64::max);
-                format!("{lo:.3e} to {hi:.3e}")
-            }
+        let range = r.rounds_particle_steps_per_s.iter().fold(None, |lohi, &v| {
+            let (lo, hi) = lohi.unwrap_or((v, v));
+            Some((f64::min(lo, v), f64::max(hi, v)))
+        });
+        let spread = match range {
+            Some((lo, hi)) => format!("{lo:.3e} to {hi:.3e}"),
             None => "one round".to_string(),
         };
         println!(
