@@ -24,6 +24,20 @@
 //! The list is cut into chunks of [`CHUNK`] particles, each built by one task into its own
 //! buffers (kept from step to step, so a step allocates nothing once the lists have grown),
 //! which leaves no serial phase in the build.
+//!
+//! Each pair is listed, and its terms are evaluated, once from each of its particles. Each
+//! could be evaluated once for both, the fluid terms being antisymmetric. That was built and
+//! measured, and it was slower. It split every particle's candidates into b > a and b < a,
+//! with a slot per upper candidate that its mirror names. The momentum pass then evaluated
+//! a pair's term at its upper entry, stored it, and read it back at the lower entry
+//! (`slidewave bench --spacings 0.01 --threads 1 --rounds 3` against this build, on a 2-core
+//! AMD EPYC of family 26):
+//! - particle-steps/s 0.84x in f32 and 0.75x in f64, and 0.92x / 0.79x when each chunk's
+//!   terms were read back right after they were written;
+//! - the momentum pass ran 13% fewer instructions, but the refresh ran 21-26% more, and
+//!   the first-level cache misses rose by half. The stored terms are 16 bytes a pair in
+//!   2D f64, written and read once per step: more than the evaluation they replace costs on
+//!   a core that runs these passes at about five instructions per cycle.
 
 use crate::grid::CellGrid;
 use crate::kernel::Kernel;
