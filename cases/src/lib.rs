@@ -449,6 +449,7 @@ impl BinghamIncline {
                     level,
                     density: self.rho_water,
                 }),
+                mu_i: None,
             });
         }
         s
@@ -483,6 +484,7 @@ pub fn granular_column(
             friction: Some(slidewave_core::scene::Friction {
                 angle_deg: friction_deg,
                 pore_water: None,
+                mu_i: None,
             }),
         }),
     };

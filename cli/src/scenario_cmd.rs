@@ -202,14 +202,20 @@ fn summary<T: Real, const D: usize>(scene: &Scene) -> Result<String, String> {
                     ),
                     None => "dry".into(),
                 };
+                let phi = without_float_noise(fr.angle_deg);
+                let mu = match &fr.mu_i {
+                    Some(m) => format!(
+                        "mu(I) p' (mu from tan({phi} deg) to tan({:.2} deg), I_0 {}, grains {} mm of {} kg/m3)",
+                        m.limit_angle_deg,
+                        m.i0,
+                        without_float_noise(m.grain_diameter * 1e3),
+                        m.grain_density
+                    ),
+                    None => format!("tan({phi} deg) p'"),
+                };
                 format!(
-                    "granular, {} kg/m3, tau_y = {} Pa + tan({} deg) p', {pores}, eta {} Pa.s, m {} s, eta_max {} Pa.s",
-                    f.density,
-                    b.yield_stress,
-                    without_float_noise(fr.angle_deg),
-                    f.viscosity,
-                    b.regularisation,
-                    b.max_viscosity
+                    "granular, {} kg/m3, tau_y = {} Pa + {mu}, {pores}, eta {} Pa.s, m {} s, eta_max {} Pa.s",
+                    f.density, b.yield_stress, f.viscosity, b.regularisation, b.max_viscosity
                 )
             }
             Some(b) => format!(

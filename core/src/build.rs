@@ -11,7 +11,7 @@ use crate::particles::{FluidParticles, WallParticles};
 use crate::phase_times::PhaseTimes;
 use crate::physics::implicit_viscosity::{self, SolveStats};
 use crate::physics::shifting::{MAX_SHIFT, Shift};
-use crate::physics::strain_rate::{BinghamParams, FrictionParams};
+use crate::physics::strain_rate::{BinghamParams, FrictionParams, MuIParams};
 use crate::plan::{ModelPlan, StepLimits};
 use crate::real::{Real, Vector, vector_from};
 use crate::scene::{Friction, Scene, SceneError, Wall, WallHeight, WallModel};
@@ -459,6 +459,11 @@ fn friction_params<T: Real>(f: &Friction, gravity: &[f64]) -> FrictionParams<T> 
             .filter(|_| g_down > 0.0)
             .map(|w| (T::of(w.level), T::of(w.density * g_down))),
         g_down: T::of(g_down.max(0.0)),
+        mu_i: f.mu_i.map(|m| MuIParams {
+            d_sqrt_rho: T::of(m.grain_diameter * m.grain_density.sqrt()),
+            rise: T::of(m.limit_angle_deg.to_radians().tan() - f.angle_deg.to_radians().tan()),
+            i0: T::of(m.i0),
+        }),
     }
 }
 

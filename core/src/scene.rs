@@ -56,7 +56,8 @@ pub struct Bingham {
 
 /// Coulomb friction in the yield stress of a granular material: tau_y = c + tan(phi) p',
 /// compared with the deviatoric stress |tau| = sqrt(tau:tau / 2) = eta_eff gamma_dot, the static
-/// limit mu_s = tan(phi) of the mu(I) rheology of Jop, Forterre & Pouliquen (2006). The
+/// limit mu_s = tan(phi) of the mu(I) rheology of Jop, Forterre & Pouliquen (2006) (with
+/// `mu_i`, the whole law: [`MuI`]). The
 /// effective pressure is p' = max(0, p - p_w): the soil's pressure less the pore-water pressure
 /// it carries, p_w = rho_w |g_z| (level - z) below the still-water level (hydrostatic; none
 /// in air). In simple shear the criterion |tau| > tan(phi) p' is Mohr-Coulomb's on the shear
@@ -68,6 +69,36 @@ pub struct Friction {
     pub angle_deg: f64,
     /// The water in the grains' pores; None for a dry material (in air).
     pub pore_water: Option<PoreWater>,
+    /// The rate dependence of the friction (the mu(I) rheology); None: tan(phi) at every
+    /// rate.
+    #[serde(default)]
+    pub mu_i: Option<MuI>,
+}
+
+/// The rate dependence of a granular material's friction, the mu(I) rheology of Jop,
+/// Forterre & Pouliquen (2006, Nature 441:727, eqs. 2-3): the friction coefficient grows
+/// from its static value mu_s = tan(phi) towards mu_2 with the inertial number
+/// I = gamma_dot d / sqrt(p' / rho_s),
+///   mu(I) = mu_s + (mu_2 - mu_s) / (I_0 / I + 1),
+/// so that the yield stress is tau_y = c + mu(I) p'. The defaults are their glass beads'
+/// mu_2 - mu_s = 0.26 (20.9 and 32.76 degrees) and I_0 = 0.279.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MuI {
+    /// Grain diameter d (m).
+    pub grain_diameter: f64,
+    /// Density of the grains' solid rho_s (kg/m3), not of the mass's bulk.
+    pub grain_density: f64,
+    /// mu_2 as an angle, atan(mu_2) (degrees), above phi.
+    pub limit_angle_deg: f64,
+    /// I_0, the inertial number at which mu is halfway from mu_s to mu_2.
+    pub i0: f64,
+}
+
+impl MuI {
+    /// Default mu_2 - mu_s (Jop et al. 2006, glass beads).
+    pub const DEFAULT_MU_RISE: f64 = 0.26;
+    /// Default I_0 (Jop et al. 2006, glass beads).
+    pub const DEFAULT_I0: f64 = 0.279;
 }
 
 impl Friction {
@@ -938,6 +969,20 @@ impl Scene {
                             what: format!("fluid {i} ({})", f.name),
                             value: fr.angle_deg,
                         });
+                    }
+                    if let Some(m) = &fr.mu_i {
+                        positive(&what("grain diameter"), m.grain_diameter)?;
+                        positive(&what("grain density"), m.grain_density)?;
+                        positive(&what("reference inertial number I_0"), m.i0)?;
+                        if !(m.limit_angle_deg > fr.angle_deg && m.limit_angle_deg < 90.0) {
+                            return Err(SceneError::FrictionAngle {
+                                what: format!(
+                                    "fluid {i} ({}) at high inertial numbers (the mu(I) limit, above its static {} degrees)",
+                                    f.name, fr.angle_deg
+                                ),
+                                value: m.limit_angle_deg,
+                            });
+                        }
                     }
                     if let Some(w) = &fr.pore_water {
                         positive(&what("pore-water density"), w.density)?;

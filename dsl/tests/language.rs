@@ -458,6 +458,95 @@ fn granular_materials() {
 }
 
 #[test]
+fn granular_rate_dependence() {
+    let region = "region g box (0, 0) (0.5, 0.5)\n";
+    let s = ok(&format!(
+        "{BASE}material g {{ granular density 1500 kg/m3 friction_angle 20.9 deg grain_diameter 1.5 mm grain_density 2500 kg/m3 limit_friction_angle 32.76 deg reference_inertial_number 0.3 }}\n{region}"
+    ));
+    let f = s.scene.fluids[0].bingham.expect("plastic").friction;
+    let m = f.and_then(|f| f.mu_i).expect("mu(I)");
+    assert!((m.grain_diameter - 1.5e-3).abs() < 1e-15, "{m:?}");
+    assert_eq!((m.grain_density, m.i0), (2500.0, 0.3));
+    assert!((m.limit_angle_deg - 32.76).abs() < 1e-9, "{m:?}");
+    // The grain diameter alone switches it on; the rest are the documented defaults.
+    let s = ok(&format!(
+        "{BASE}material g {{ granular density 1500 kg/m3 friction_angle 20.9 deg grain_diameter 2 mm }}\n{region}"
+    ));
+    let m = s.scene.fluids[0]
+        .bingham
+        .and_then(|b| b.friction)
+        .and_then(|f| f.mu_i)
+        .expect("mu(I)");
+    assert_eq!((m.grain_density, m.i0), (1500.0, 0.279));
+    let mu_2 = 20.9f64.to_radians().tan() + 0.26;
+    assert!((m.limit_angle_deg.to_radians().tan() - mu_2).abs() < 1e-12);
+    for needle in [
+        "g: grain_density 1500 kg/m3",
+        "g: limit_friction_angle 32.69 deg",
+        "g: reference_inertial_number 0.279",
+    ] {
+        assert!(
+            s.defaults.iter().any(|x| x.contains(needle)),
+            "{needle}: {:?}",
+            s.defaults
+        );
+    }
+    // Without a grain diameter there is no rate dependence.
+    let s = ok(&format!(
+        "{BASE}material g {{ granular density 1500 kg/m3 friction_angle 20.9 deg }}\n{region}"
+    ));
+    assert!(
+        s.scene.fluids[0]
+            .bingham
+            .and_then(|b| b.friction)
+            .and_then(|f| f.mu_i)
+            .is_none()
+    );
+    // A limit at or below the static angle, one without a grain diameter, and the other
+    // properties of the law without one, are refused where they stand.
+    error_at(
+        &format!(
+            "{BASE}material g {{ granular density 1500 kg/m3 friction_angle 30 deg grain_diameter 1 mm limit_friction_angle 25 deg }}\n"
+        ),
+        6,
+        105,
+        "limit_friction_angle must lie between the friction_angle (30 deg) and 90 deg",
+    );
+    error_at(
+        &format!(
+            "{BASE}material g {{ granular density 1500 kg/m3 friction_angle 30 deg limit_friction_angle 35 deg }}\n"
+        ),
+        6,
+        85,
+        "needs a grain_diameter",
+    );
+    error_at(
+        &format!(
+            "{BASE}material g {{ granular density 1500 kg/m3 friction_angle 30 deg reference_inertial_number 0.3 }}\n"
+        ),
+        6,
+        1,
+        "needs a grain_diameter",
+    );
+    error_at(
+        &format!(
+            "{BASE}material g {{ granular density 1500 kg/m3 friction_angle 30 deg grain_diameter 1 kg/m3 }}\n"
+        ),
+        6,
+        79,
+        "grain_diameter",
+    );
+    error_at(
+        &format!(
+            "{BASE}material s {{ bingham density 1950 kg/m3 viscosity 0.15 Pa.s yield_stress 750 Pa grain_diameter 1 mm }}\n"
+        ),
+        6,
+        81,
+        "unknown property `grain_diameter` of a bingham material",
+    );
+}
+
+#[test]
 fn soil_surface_profiles_and_viscosity_solver() {
     use slidewave_core::scene::ViscousSolver;
     let src = format!(

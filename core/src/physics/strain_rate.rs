@@ -8,8 +8,10 @@
 //! gamma_dot -> 0 is eta + tau_y m.
 //!
 //! A granular material's yield stress depends on the particle's effective pressure,
-//! tau_y = c + tan(phi) p', p' = max(0, p_a - p_w(z_a)) (`scene::Friction`): the soil's
-//! pressure less the hydrostatic pore-water pressure below the still-water level. Under water
+//! tau_y = c + mu p', p' = max(0, p_a - p_w(z_a)) (`scene::Friction`): the soil's
+//! pressure less the hydrostatic pore-water pressure below the still-water level. mu is
+//! tan(phi), or with a rate dependence (`scene::MuI`) the mu(I) of Jop, Forterre & Pouliquen
+//! (2006) at the particle's own gamma_dot and p'. Under water
 //! p_a is the total pressure (the phases' pressures are continuous at the interface), so p' is
 //! the grains' buoyant weight per area in a mass at rest.
 //!
@@ -67,6 +69,35 @@ pub struct FrictionParams<T> {
     /// |g_z| (m/s2): the neighbours' pressures are carried to the particle's height along it
     /// (`grain_pressure`); zero where gravity has no downward part.
     pub g_down: T,
+    /// The rate dependence of the friction (`scene::MuI`); None: tan(phi) at every rate.
+    pub mu_i: Option<MuIParams<T>>,
+}
+
+/// `scene::MuI` in the simulation's precision.
+#[derive(Clone, Copy, Debug)]
+pub struct MuIParams<T> {
+    /// d sqrt(rho_s), so that I = gamma_dot d sqrt(rho_s) / sqrt(p').
+    pub d_sqrt_rho: T,
+    /// mu_2 - mu_s.
+    pub rise: T,
+    /// I_0.
+    pub i0: T,
+}
+
+impl<T: Real> MuIParams<T> {
+    /// mu(I) - mu_s at shear rate `gamma_dot` (1/s) and effective pressure `p_eff` (Pa):
+    /// (mu_2 - mu_s) I / (I + I_0), its numerator and denominator multiplied by sqrt(p') so
+    /// that it stays finite as p' -> 0 (I -> infinity, mu -> mu_2) and is 0 at rest.
+    #[inline(always)]
+    pub fn rise_at(&self, gamma_dot: T, p_eff: T) -> T {
+        let num = gamma_dot * self.d_sqrt_rho;
+        let den = num + self.i0 * p_eff.sqrt();
+        if den > T::zero() {
+            self.rise * num / den
+        } else {
+            T::zero()
+        }
+    }
 }
 
 impl<T: Real> FrictionParams<T> {
@@ -107,11 +138,19 @@ pub fn grain_pressure<T: Real>(
 }
 
 impl<T: Real> BinghamParams<T> {
-    /// Yield stress (Pa) of a particle at pressure `p` (Pa) and height `z` (m).
+    /// Yield stress (Pa) of a particle at pressure `p` (Pa) and height `z` (m), shearing at
+    /// `gamma_dot` (1/s): c + mu p' with mu = tan(phi), or mu(I) with a rate dependence.
     #[inline(always)]
-    pub fn yield_stress(&self, p: T, z: T) -> T {
+    pub fn yield_stress(&self, p: T, z: T, gamma_dot: T) -> T {
         match &self.friction {
-            Some(f) => self.tau_y + f.tan_phi * f.effective_pressure(p, z),
+            Some(f) => {
+                let p_eff = f.effective_pressure(p, z);
+                let mu = match &f.mu_i {
+                    Some(m) => f.tan_phi + m.rise_at(gamma_dot, p_eff),
+                    None => f.tan_phi,
+                };
+                self.tau_y + mu * p_eff
+            }
             None => self.tau_y,
         }
     }
@@ -191,7 +230,7 @@ pub fn run<T: Real, const D: usize>(
                     ),
                     None => fluid.pres[a],
                 };
-                *mu_out = bp.effective_at(bp.yield_stress(p, z_a), gamma);
+                *mu_out = bp.effective_at(bp.yield_stress(p, z_a, gamma), gamma);
             }
         });
 }
@@ -272,29 +311,31 @@ mod tests {
                 tan_phi: 30f64.to_radians().tan(),
                 pore: Some((1.0, rho_g)),
                 g_down: 9.81,
+                mu_i: None,
             }),
         };
         let tan_phi = 30f64.to_radians().tan();
         // 0.4 m under the water line: p_w = 0.4 rho_w g; the rest of p is the grains'.
         let p = 0.4 * rho_g + 2000.0;
-        assert!((b.yield_stress(p, 0.6) - (50.0 + tan_phi * 2000.0)).abs() < 1e-9);
+        assert!((b.yield_stress(p, 0.6, 1.0) - (50.0 + tan_phi * 2000.0)).abs() < 1e-9);
         // Less pressure than the pore water carries: no friction, the cohesion alone.
-        assert_eq!(b.yield_stress(0.2 * rho_g, 0.6), 50.0);
+        assert_eq!(b.yield_stress(0.2 * rho_g, 0.6, 1.0), 50.0);
         // Above the water line the grains carry the whole pressure.
-        assert!((b.yield_stress(300.0, 1.2) - (50.0 + tan_phi * 300.0)).abs() < 1e-9);
+        assert!((b.yield_stress(300.0, 1.2, 1.0) - (50.0 + tan_phi * 300.0)).abs() < 1e-9);
         // Dry: the whole pressure, negative pressure clamped.
         let dry = BinghamParams {
             friction: Some(FrictionParams {
                 tan_phi,
                 pore: None,
                 g_down: 9.81,
+                mu_i: None,
             }),
             ..b
         };
-        assert!((dry.yield_stress(p, 0.6) - (50.0 + tan_phi * p)).abs() < 1e-9);
-        assert_eq!(dry.yield_stress(-10.0, 0.6), 50.0);
+        assert!((dry.yield_stress(p, 0.6, 1.0) - (50.0 + tan_phi * p)).abs() < 1e-9);
+        assert_eq!(dry.yield_stress(-10.0, 0.6, 1.0), 50.0);
         // The viscosity is the Bingham law's at that yield stress.
-        let tau = dry.yield_stress(p, 0.6);
+        let tau = dry.yield_stress(p, 0.6, 1.0);
         assert_eq!(
             dry.effective_at(tau, 2.0),
             BinghamParams {
@@ -304,5 +345,54 @@ mod tests {
             }
             .effective(2.0)
         );
+    }
+
+    #[test]
+    fn mu_of_i_rises_from_the_static_friction_to_its_limit() {
+        // Jop et al. (2006) glass beads: mu_s = tan 20.9, mu_2 = tan 32.76, I_0 = 0.279;
+        // d = 0.5 mm, rho_s = 2500 kg/m3.
+        let (mu_s, mu_2, i0, d, rho_s) = (
+            20.9f64.to_radians().tan(),
+            32.76f64.to_radians().tan(),
+            0.279f64,
+            0.5e-3f64,
+            2500.0f64,
+        );
+        let b = BinghamParams::<f64> {
+            eta: 0.0,
+            tau_y: 0.0,
+            m: 100.0,
+            eta_max: 1e5,
+            friction: Some(FrictionParams {
+                tan_phi: mu_s,
+                pore: None,
+                g_down: 9.81,
+                mu_i: Some(MuIParams {
+                    d_sqrt_rho: d * rho_s.sqrt(),
+                    rise: mu_2 - mu_s,
+                    i0,
+                }),
+            }),
+        };
+        let p = 400.0;
+        // The shear rate at which I = I_0: mu halfway between mu_s and mu_2.
+        let rate_at = |i: f64| i * (p / rho_s).sqrt() / d;
+        let mu = |gamma: f64| b.yield_stress(p, 0.0, gamma) / p;
+        assert_eq!(mu(0.0), mu_s);
+        assert!((mu(rate_at(i0)) - 0.5 * (mu_s + mu_2)).abs() < 1e-12);
+        let i = 0.05;
+        let expected = mu_s + (mu_2 - mu_s) / (i0 / i + 1.0);
+        assert!((mu(rate_at(i)) - expected).abs() < 1e-12);
+        assert!((mu(rate_at(1e6)) - mu_2).abs() < 1e-6);
+        // No effective pressure: no friction, and nothing undefined at rest.
+        assert_eq!(b.yield_stress(-5.0, 0.0, 10.0), 0.0);
+        assert_eq!(b.yield_stress(0.0, 0.0, 0.0), 0.0);
+        let f32_mu = MuIParams::<f32> {
+            d_sqrt_rho: (d * rho_s.sqrt()) as f32,
+            rise: (mu_2 - mu_s) as f32,
+            i0: i0 as f32,
+        }
+        .rise_at(rate_at(i) as f32, p as f32);
+        assert!((f32_mu as f64 - (expected - mu_s)).abs() < 1e-6, "{f32_mu}");
     }
 }

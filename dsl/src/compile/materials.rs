@@ -8,7 +8,7 @@ use crate::error::{Result, ScenarioError};
 use crate::units;
 use pest::iterators::Pair;
 use slidewave_core::scene::{
-    Bingham, FluidMaterial, FluidRegion, Friction, PoreWater, RegionShape,
+    Bingham, FluidMaterial, FluidRegion, Friction, MuI, PoreWater, RegionShape,
 };
 use std::ops::Range;
 
@@ -81,6 +81,8 @@ pub(super) fn read(cx: &Ctx, st: Pair<Rule>, defaults: &mut Vec<String>) -> Resu
     let (mut density, mut viscosity, mut yield_stress, mut m, mut eta_max) =
         (None, None, None, None, None);
     let (mut friction, mut cohesion) = (None, None);
+    // The mu(I) rate dependence: its grain diameter switches it on.
+    let (mut grain, mut mu_i_props) = (None, MuIProps::default());
     for prop in it.by_ref() {
         let mut pi = prop.clone().kids();
         let key = pi
@@ -129,6 +131,40 @@ pub(super) fn read(cx: &Ctx, st: Pair<Rule>, defaults: &mut Vec<String>) -> Resu
                 }
                 friction = Some(phi.to_degrees());
             }
+            ("grain_diameter", _, true) => {
+                grain = Some(cx.positive(
+                    val,
+                    units::LENGTH,
+                    "grain_diameter",
+                    "grain_diameter 1.5 mm",
+                )?)
+            }
+            ("grain_density", _, true) => {
+                mu_i_props.grain_density = Some(cx.positive(
+                    val,
+                    units::DENSITY,
+                    "grain_density",
+                    "grain_density 2500 kg/m3",
+                )?)
+            }
+            ("limit_friction_angle", _, true) => {
+                let vsp = span(&val);
+                let a = cx.expect(
+                    val,
+                    units::NONE,
+                    "limit_friction_angle",
+                    "limit_friction_angle 32.76 deg",
+                )?;
+                mu_i_props.limit = Some((a, vsp));
+            }
+            ("reference_inertial_number", _, true) => {
+                mu_i_props.i0 = Some(cx.positive(
+                    val,
+                    units::NONE,
+                    "reference_inertial_number",
+                    "reference_inertial_number 0.279",
+                )?)
+            }
             ("cohesion", _, true) => {
                 let vsp = span(&val);
                 let c = cx.expect(val, units::PRESSURE, "cohesion", "cohesion 100 Pa")?;
@@ -175,7 +211,7 @@ pub(super) fn read(cx: &Ctx, st: Pair<Rule>, defaults: &mut Vec<String>) -> Resu
                 return cx.err(
                     span(&prop),
                     format!("unknown property `{other}` of a granular material"),
-                    "properties: density, friction_angle, cohesion, viscosity, regularisation, max_viscosity",
+                    "properties: density, friction_angle, cohesion, viscosity, regularisation, max_viscosity, grain_diameter, grain_density, limit_friction_angle, reference_inertial_number",
                 );
             }
         }
@@ -237,10 +273,36 @@ pub(super) fn read(cx: &Ctx, st: Pair<Rule>, defaults: &mut Vec<String>) -> Resu
             ));
             viscosity = Some(Friction::DEFAULT_VISCOSITY);
         }
+        let mu_i = match grain {
+            Some(d) => Some(mu_of_i(
+                cx,
+                (name, angle_deg, density, d),
+                mu_i_props,
+                defaults,
+            )?),
+            None => {
+                if let Some((_, vsp)) = mu_i_props.limit {
+                    return cx.err(
+                        vsp,
+                        "limit_friction_angle belongs to the mu(I) rheology, which needs a grain_diameter",
+                        "add grain_diameter 1.5 mm, or leave limit_friction_angle out",
+                    );
+                }
+                if mu_i_props.grain_density.is_some() || mu_i_props.i0.is_some() {
+                    return cx.err(
+                        sp.clone(),
+                        "grain_density and reference_inertial_number belong to the mu(I) rheology, which needs a grain_diameter",
+                        "add grain_diameter 1.5 mm, or leave them out",
+                    );
+                }
+                None
+            }
+        };
         // The pore water is the scene's water below its level; `resolve` fills it in.
         let friction = Friction {
             angle_deg,
             pore_water: None,
+            mu_i,
         };
         Some(plastic_law(
             cohesion.unwrap_or(0.0),
@@ -446,4 +508,75 @@ pub(super) fn resolve(
     }
 
     Ok((fluids, regions, region_spans))
+}
+
+/// The properties of a granular material's mu(I) law other than its grain diameter, as
+/// written (the limit angle with the span of its value).
+#[derive(Default)]
+struct MuIProps {
+    grain_density: Option<f64>,
+    limit: Option<(f64, Range<usize>)>,
+    i0: Option<f64>,
+}
+
+/// The mu(I) rate dependence of a granular material (`scene::MuI`) from its properties, with
+/// the defaults of Jop, Forterre & Pouliquen (2006) recorded in `defaults`: the grains'
+/// density that of the material, mu_2 = tan(phi) + 0.26, I_0 = 0.279. The limit angle must
+/// lie above phi and below 90 degrees.
+fn mu_of_i(
+    cx: &Ctx,
+    (name, angle_deg, density, grain_diameter): (&str, f64, f64, f64),
+    MuIProps {
+        grain_density,
+        limit,
+        i0,
+    }: MuIProps,
+    defaults: &mut Vec<String>,
+) -> Result<MuI> {
+    let grain_density = grain_density.unwrap_or_else(|| {
+        defaults.push(format!(
+            "{name}: grain_density {density} kg/m3 (the material's; give the solid's, e.g. 2500 kg/m3 for glass)"
+        ));
+        density
+    });
+    let limit_angle_deg = match limit {
+        Some((a, vsp)) => {
+            let deg = a.to_degrees();
+            if !(deg > angle_deg && deg < 90.0) {
+                return cx.err(
+                    vsp,
+                    format!(
+                        "limit_friction_angle must lie between the friction_angle ({} deg) and 90 deg, got {deg:.4} deg",
+                        // The angle as written, not its round trip through radians.
+                        (angle_deg * 1e9).round() / 1e9
+                    ),
+                    "write the angle with its unit: limit_friction_angle 32.76 deg (a bare number is radians)",
+                );
+            }
+            deg
+        }
+        None => {
+            let deg = (angle_deg.to_radians().tan() + MuI::DEFAULT_MU_RISE)
+                .atan()
+                .to_degrees();
+            defaults.push(format!(
+                "{name}: limit_friction_angle {deg:.2} deg (tan of it {} above tan(friction_angle))",
+                MuI::DEFAULT_MU_RISE
+            ));
+            deg
+        }
+    };
+    let i0 = i0.unwrap_or_else(|| {
+        defaults.push(format!(
+            "{name}: reference_inertial_number {}",
+            MuI::DEFAULT_I0
+        ));
+        MuI::DEFAULT_I0
+    });
+    Ok(MuI {
+        grain_diameter,
+        grain_density,
+        limit_angle_deg,
+        i0,
+    })
 }

@@ -24,9 +24,23 @@
 //! 0.1187 m/s against 0.1196 m/s (-0.7%) in both, after 57 dp of travel. With each particle's
 //! own pressure the figures were 0.106 / 0.109, 0.129 / 0.145 dp, 1.6x / 1.8x and -0.9%.
 //!
+//! With the mu(I) rate dependence (`scene::MuI`: mu_2 = tan(phi) + 0.26, I_0 = 0.279, grains
+//! of 2 cm at 1950 kg/m3, `flows_at_the_mu_i_speed`) the 40 degree layer's friction grows
+//! with the shear rate, and the exact steady profile follows from tau = mu(I) p' + eta
+//! gamma_dot at every depth (`steady_surface_speed`): 0.0958 m/s at the surface, against
+//! 0.1196 m/s without the rate dependence. Measured: 0.09525 / 0.09526 m/s (f32 / f64),
+//! -0.6%. The layer is viscous (eta = 50 Pa s carries 77% of the excess stress over
+//! tan(phi) p' at the bed, where I = 0.085), which keeps the test well conditioned. A layer
+//! where friction alone sets the speed is not: at 25 degrees with eta = 0.1 Pa s, the speed
+//! of Bagnold's profile is proportional to
+//! I = I_0 (tan(theta) - mu_s) / (mu_2 - tan(theta)), so a 1% error in the friction moves it
+//! by 8%. There (f64, not asserted) the surface reached 0.172 m/s at 2 s against the exact
+//! 0.206 m/s (-16%), then slowed to 0.153 m/s at 4 s and 0.131 m/s at 6 s.
+//!
 //! Column: see `column_runout`.
 
 use slidewave_cases::BinghamIncline;
+use slidewave_core::scene::MuI;
 use slidewave_core::{Real, build};
 use slidewave_tests::{advance, track_periodic_x};
 
@@ -57,8 +71,17 @@ struct Outcome {
 /// along-slope speed of the top soil row at the end.
 fn run<T: Real>(slope_deg: f64, thickness: f64) -> Outcome {
     let c = case(slope_deg);
-    let scene = c.granular_scene(thickness, 2.0, PHI_DEG);
-    let mut sim = build::<T, 2>(&scene).expect("builds");
+    run_scene::<T>(&c, &c.granular_scene(thickness, 2.0, PHI_DEG), thickness)
+}
+
+/// `run` on the incline `c` with the layer `thickness` thick in `scene` (2 s long).
+fn run_scene<T: Real>(
+    c: &BinghamIncline,
+    scene: &slidewave_core::scene::Scene,
+    thickness: f64,
+) -> Outcome {
+    let slope_deg = c.slope_deg;
+    let mut sim = build::<T, 2>(scene).expect("builds");
     assert!(sim.plan.implicit_viscosity && sim.plan.bingham);
     let soil = 1u16;
     let lx = c.cells_x as f64 * c.dp;
@@ -154,6 +177,102 @@ fn flows_above_the_friction_angle<T: Real>() {
         "surface speed {:.4} against {exact:.4} m/s",
         o.surface_speed
     );
+}
+
+/// The mu(I) law of the rate-dependence test: the static angle `PHI_DEG`, the defaults
+/// mu_2 - tan(phi) = 0.26 and I_0 = 0.279 (Jop et al. 2006's glass beads), and grains of
+/// 2 cm at the soil's 1950 kg/m3.
+fn mu_i() -> MuI {
+    MuI {
+        grain_diameter: 0.02,
+        grain_density: 1950.0,
+        limit_angle_deg: (PHI_DEG.to_radians().tan() + MuI::DEFAULT_MU_RISE)
+            .atan()
+            .to_degrees(),
+        i0: MuI::DEFAULT_I0,
+    }
+}
+
+/// Exact steady surface speed (m/s) of a layer `h` thick on the incline `c` under the
+/// granular law with `law` (static angle `PHI_DEG`; None: tan(phi) at every rate) and the
+/// plastic viscosity `c.eta`: at depth s the shear stress tau = rho' g sin(theta) s and the
+/// effective pressure p' = rho' g cos(theta) s (rho' = rho_s - rho_w) must equal
+/// mu(I) p' + eta gamma_dot, I = gamma_dot d / sqrt(p' / rho_g), which fixes gamma_dot(s)
+/// (by bisection: the right side grows with gamma_dot); the speed is its integral over the
+/// layer.
+fn steady_surface_speed(c: &BinghamIncline, h: f64, law: Option<MuI>) -> f64 {
+    let th = c.slope_deg.to_radians();
+    let rho_g = (c.rho_soil - c.rho_water) * 9.81;
+    let mu_s = PHI_DEG.to_radians().tan();
+    let rate_at = |s: f64| {
+        let (tau, p) = (rho_g * th.sin() * s, rho_g * th.cos() * s);
+        let stress = |g: f64| {
+            let mu = law.map_or(mu_s, |m| {
+                let i = g * m.grain_diameter / (p / m.grain_density).sqrt();
+                mu_s + (m.limit_angle_deg.to_radians().tan() - mu_s) * i / (i + m.i0)
+            });
+            mu * p + c.eta * g
+        };
+        let (mut lo, mut hi) = (0.0, 1e4);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if stress(mid) < tau {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    let n = 4000;
+    (0..n)
+        .map(|k| rate_at((k as f64 + 0.5) / n as f64 * h) * h / n as f64)
+        .sum()
+}
+
+/// The layer of `flows_above_the_friction_angle` with the mu(I) rate dependence (`mu_i`):
+/// the friction now grows with the shear rate, and the steady surface speed must be the
+/// exact one of that law within 10% (the bound of the layer without it), and below the
+/// exact speed without it by at least half the drop the exact solutions give.
+fn flows_at_the_mu_i_speed<T: Real>() {
+    let c = case(40.0);
+    let h = 20.0 * c.dp;
+    let mut scene = c.granular_scene(h, 2.0, PHI_DEG);
+    if let Some(f) = scene.fluids[1]
+        .bingham
+        .as_mut()
+        .and_then(|b| b.friction.as_mut())
+    {
+        f.mu_i = Some(mu_i());
+    }
+    let o = run_scene::<T>(&c, &scene, h);
+    let exact = steady_surface_speed(&c, h, Some(mu_i()));
+    let without = steady_surface_speed(&c, h, None);
+    let e = (o.surface_speed - exact) / exact;
+    eprintln!(
+        "  mu(I): surface speed against the exact {exact:.4} m/s ({without:.4} m/s without the rate dependence): {:+.2}%",
+        100.0 * e
+    );
+    assert!(
+        e.abs() <= 0.10,
+        "surface speed {:.4} against {exact:.4} m/s",
+        o.surface_speed
+    );
+    assert!(
+        without - o.surface_speed >= 0.5 * (without - exact),
+        "surface speed {:.4}: mu(I) slows the layer too little (exact {exact:.4}, without it {without:.4} m/s)",
+        o.surface_speed
+    );
+}
+
+#[test]
+fn granular_layer_flows_at_the_mu_i_speed_f64() {
+    flows_at_the_mu_i_speed::<f64>();
+}
+
+#[test]
+fn granular_layer_flows_at_the_mu_i_speed_f32() {
+    flows_at_the_mu_i_speed::<f32>();
 }
 
 #[test]
@@ -277,6 +396,33 @@ fn granular_scene_checks() {
     ));
     assert!(matches!(
         with(&|b| b.friction = None),
+        Err(SceneError::NotPositive { .. })
+    ));
+    // The mu(I) law: a limit angle at or below the static one, or at 90 degrees, and a
+    // grain diameter or I_0 that is not positive.
+    let with_mu_i = |f: &dyn Fn(&mut MuI)| {
+        with(&|b| {
+            let fr = b.friction.as_mut().expect("friction");
+            let mut m = mu_i();
+            m.limit_angle_deg = 30.0;
+            f(&mut m);
+            fr.mu_i = Some(m);
+        })
+    };
+    assert_eq!(with_mu_i(&|_| {}), Ok(()));
+    for limit in [BEADS_DEG, 10.0, 90.0, f64::NAN] {
+        let e = with_mu_i(&|m| m.limit_angle_deg = limit);
+        assert!(
+            matches!(e, Err(SceneError::FrictionAngle { .. })),
+            "{limit}: {e:?}"
+        );
+    }
+    assert!(matches!(
+        with_mu_i(&|m| m.grain_diameter = 0.0),
+        Err(SceneError::NotPositive { .. })
+    ));
+    assert!(matches!(
+        with_mu_i(&|m| m.i0 = -0.1),
         Err(SceneError::NotPositive { .. })
     ));
 }
