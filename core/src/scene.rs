@@ -56,9 +56,8 @@ pub struct Bingham {
 
 /// Coulomb friction in the yield stress of a granular material: tau_y = c + tan(phi) p',
 /// compared with the deviatoric stress |tau| = sqrt(tau:tau / 2) = eta_eff gamma_dot, the static
-/// limit mu_s = tan(phi) of the mu(I) rheology of Jop, Forterre & Pouliquen (2006) (with
-/// `mu_i`, the whole law: [`MuI`]). The
-/// effective pressure is p' = max(0, p - p_w): the soil's pressure less the pore-water pressure
+/// limit mu_s = tan(phi) of the mu(I) rheology of Jop, Forterre & Pouliquen (2006); with
+/// `mu_i` the whole law ([`MuI`]). The effective pressure is p' = max(0, p - p_w): the soil's pressure less the pore-water pressure
 /// it carries, p_w = rho_w |g_z| (level - z) below the still-water level (hydrostatic; none
 /// in air). In simple shear the criterion |tau| > tan(phi) p' is Mohr-Coulomb's on the shear
 /// plane, so a cohesionless layer on an infinite slope yields exactly when the slope is steeper
@@ -620,6 +619,18 @@ pub enum SceneError {
         /// The angle given (degrees).
         value: f64,
     },
+    /// A mu(I) limit angle not between the static friction angle and 90 degrees.
+    #[error(
+        "the mu(I) limit friction angle of {what} must lie above its friction angle ({friction} degrees) and below 90 degrees, got {value}"
+    )]
+    LimitFrictionAngle {
+        /// Which material.
+        what: String,
+        /// Its static friction angle (degrees).
+        friction: f64,
+        /// The limit angle given (degrees).
+        value: f64,
+    },
     /// Dimension other than 2 or 3.
     #[error("dimension must be 2 or 3, got {0}")]
     Dimension(usize),
@@ -975,11 +986,9 @@ impl Scene {
                         positive(&what("grain density"), m.grain_density)?;
                         positive(&what("reference inertial number I_0"), m.i0)?;
                         if !(m.limit_angle_deg > fr.angle_deg && m.limit_angle_deg < 90.0) {
-                            return Err(SceneError::FrictionAngle {
-                                what: format!(
-                                    "fluid {i} ({}) at high inertial numbers (the mu(I) limit, above its static {} degrees)",
-                                    f.name, fr.angle_deg
-                                ),
+                            return Err(SceneError::LimitFrictionAngle {
+                                what: format!("fluid {i} ({})", f.name),
+                                friction: fr.angle_deg,
                                 value: m.limit_angle_deg,
                             });
                         }

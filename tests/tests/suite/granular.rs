@@ -197,15 +197,15 @@ fn mu_i() -> MuI {
 /// granular law with `law` (static angle `PHI_DEG`; None: tan(phi) at every rate) and the
 /// plastic viscosity `c.eta`: at depth s the shear stress tau = rho' g sin(theta) s and the
 /// effective pressure p' = rho' g cos(theta) s (rho' = rho_s - rho_w) must equal
-/// mu(I) p' + eta gamma_dot, I = gamma_dot d / sqrt(p' / rho_g), which fixes gamma_dot(s)
+/// mu(I) p' + eta gamma_dot, I = gamma_dot d / sqrt(p' / rho_grain), which fixes gamma_dot(s)
 /// (by bisection: the right side grows with gamma_dot); the speed is its integral over the
 /// layer.
 fn steady_surface_speed(c: &BinghamIncline, h: f64, law: Option<MuI>) -> f64 {
     let th = c.slope_deg.to_radians();
-    let rho_g = (c.rho_soil - c.rho_water) * 9.81;
+    let buoyant_weight = (c.rho_soil - c.rho_water) * 9.81;
     let mu_s = PHI_DEG.to_radians().tan();
     let rate_at = |s: f64| {
-        let (tau, p) = (rho_g * th.sin() * s, rho_g * th.cos() * s);
+        let (tau, p) = (buoyant_weight * th.sin() * s, buoyant_weight * th.cos() * s);
         let stress = |g: f64| {
             let mu = law.map_or(mu_s, |m| {
                 let i = g * m.grain_diameter / (p / m.grain_density).sqrt();
@@ -413,7 +413,7 @@ fn granular_scene_checks() {
     for limit in [BEADS_DEG, 10.0, 90.0, f64::NAN] {
         let e = with_mu_i(&|m| m.limit_angle_deg = limit);
         assert!(
-            matches!(e, Err(SceneError::FrictionAngle { .. })),
+            matches!(e, Err(SceneError::LimitFrictionAngle { value, .. }) if value.is_nan() || value == limit),
             "{limit}: {e:?}"
         );
     }
