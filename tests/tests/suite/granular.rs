@@ -35,7 +35,11 @@
 //! of Bagnold's profile is proportional to
 //! I = I_0 (tan(theta) - mu_s) / (mu_2 - tan(theta)), so a 1% error in the friction moves it
 //! by 8%. There (f64, not asserted) the surface reached 0.172 m/s at 2 s against the exact
-//! 0.206 m/s (-16%), then slowed to 0.153 m/s at 4 s and 0.131 m/s at 6 s.
+//! 0.206 m/s (-16%), then slowed to 0.153 m/s at 4 s and 0.131 m/s at 6 s. Over the same
+//! time the soil's mean p - p_w in rows of one spacing rose by 25 to 35 Pa at every depth:
+//! against rho' g cos(theta) (H - z), from +1.3% to +5.8% at the bed and from +2.2% to +9.6%
+//! at mid-depth between 0.5 and 6 s, and 1.5 spacings below the top it stood 31% to 54%
+//! high. The friction grew with it.
 //!
 //! Column: see `column_runout`.
 
