@@ -30,16 +30,23 @@
 //! gamma_dot at every depth (`steady_surface_speed`): 0.0958 m/s at the surface, against
 //! 0.1196 m/s without the rate dependence. Measured: 0.09525 / 0.09526 m/s (f32 / f64),
 //! -0.6%. The layer is viscous (eta = 50 Pa s carries 77% of the excess stress over
-//! tan(phi) p' at the bed, where I = 0.085), which keeps the test well conditioned. A layer
-//! where friction alone sets the speed is not: at 25 degrees with eta = 0.1 Pa s, the speed
-//! of Bagnold's profile is proportional to
-//! I = I_0 (tan(theta) - mu_s) / (mu_2 - tan(theta)), so a 1% error in the friction moves it
-//! by 8%. There (f64, not asserted) the surface reached 0.172 m/s at 2 s against the exact
-//! 0.206 m/s (-16%), then slowed to 0.153 m/s at 4 s and 0.131 m/s at 6 s. Over the same
-//! time the soil's mean p - p_w in rows of one spacing rose by 25 to 35 Pa at every depth:
-//! against rho' g cos(theta) (H - z), from +1.3% to +5.8% at the bed and from +2.2% to +9.6%
-//! at mid-depth between 0.5 and 6 s, and 1.5 spacings below the top it stood 31% to 54%
-//! high. The friction grew with it.
+//! tan(phi) p' at the bed, where I = 0.085).
+//!
+//! A layer where friction alone sets the speed (`flows_at_bagnold_speed`: 25 degrees,
+//! mu_s = tan(20.9 deg), mu_2 = tan(32.76 deg), eta = 0.1 Pa s) has Bagnold's profile, whose
+//! speed is proportional to I = I_0 (tan(theta) - mu_s) / (mu_2 - tan(theta)), so 1% of error
+//! in the friction moves it by 8%. With particle shifting off its surface reaches 0.188 m/s
+//! at 2 s, 0.193 m/s at 4 s and 0.192 m/s at 6 s, against the exact 0.2057 m/s: -6.0% (f64)
+//! / -6.1% (f32) at 4 s. With shifting on (the scene's default, for the water's free surface) it
+//! reached 0.172 m/s at 2 s and slowed to 0.153 m/s at 4 s and 0.131 m/s at 6 s (f64), and
+//! its p' rose with time: the soil's mean p - p_w in rows of one spacing, against
+//! rho' g cos(theta) (H - z), went from +1.3% to +5.8% at the bed and from +2.2% to +9.6% at
+//! mid-depth between 0.5 and 6 s, and stood 31% to 54% high 1.5 spacings below the top.
+//! Without shifting it stayed within 1.7% at the bed and mid-depth, and 6% to 15% low
+//! 1.5 spacings below the top. Why shifting raises the pressure of a long sheared layer is
+//! not found; the benchmark slides of `nthmp_bm4` and `nthmp_bm5` at 1 cm change little
+//! without it (WG1 0.27 / -0.29 cm against 0.29 / -0.32 cm, and 2.89 / -0.01 cm against
+//! 2.92 / -0.04 cm).
 //!
 //! Column: see `column_runout`.
 
@@ -75,14 +82,20 @@ struct Outcome {
 /// along-slope speed of the top soil row at the end.
 fn run<T: Real>(slope_deg: f64, thickness: f64) -> Outcome {
     let c = case(slope_deg);
-    run_scene::<T>(&c, &c.granular_scene(thickness, 2.0, PHI_DEG), thickness)
+    run_scene::<T>(
+        &c,
+        &c.granular_scene(thickness, 2.0, PHI_DEG),
+        thickness,
+        2.0,
+    )
 }
 
-/// `run` on the incline `c` with the layer `thickness` thick in `scene` (2 s long).
+/// `run` on the incline `c` with the layer `thickness` thick in `scene`, to `until` (s).
 fn run_scene<T: Real>(
     c: &BinghamIncline,
     scene: &slidewave_core::scene::Scene,
     thickness: f64,
+    until: f64,
 ) -> Outcome {
     let slope_deg = c.slope_deg;
     let mut sim = build::<T, 2>(scene).expect("builds");
@@ -90,8 +103,9 @@ fn run_scene<T: Real>(
     let soil = 1u16;
     let lx = c.cells_x as f64 * c.dp;
     let top = (thickness / c.dp).round() * c.dp;
-    // 0.1 s pieces: no particle moves half a periodic box in one.
-    let (track, rep) = track_periodic_x(&mut sim, soil, lx, 2.0, 20);
+    // 0.05 s pieces: no particle moves half a periodic box (20 mm) in one below 0.4 m/s.
+    let pieces = (until / 0.05).round() as usize;
+    let (track, rep) = track_periodic_x(&mut sim, soil, lx, until, pieces);
     let steps = rep.steps;
     let max_displacement = track
         .values()
@@ -198,16 +212,16 @@ fn mu_i() -> MuI {
 }
 
 /// Exact steady surface speed (m/s) of a layer `h` thick on the incline `c` under the
-/// granular law with `law` (static angle `PHI_DEG`; None: tan(phi) at every rate) and the
+/// granular law with `law` (static angle `phi_deg`; None: tan(phi) at every rate) and the
 /// plastic viscosity `c.eta`: at depth s the shear stress tau = rho' g sin(theta) s and the
 /// effective pressure p' = rho' g cos(theta) s (rho' = rho_s - rho_w) must equal
 /// mu(I) p' + eta gamma_dot, I = gamma_dot d / sqrt(p' / rho_grain), which fixes gamma_dot(s)
 /// (by bisection: the right side grows with gamma_dot); the speed is its integral over the
 /// layer.
-fn steady_surface_speed(c: &BinghamIncline, h: f64, law: Option<MuI>) -> f64 {
+fn steady_surface_speed(c: &BinghamIncline, h: f64, phi_deg: f64, law: Option<MuI>) -> f64 {
     let th = c.slope_deg.to_radians();
     let buoyant_weight = (c.rho_soil - c.rho_water) * 9.81;
-    let mu_s = PHI_DEG.to_radians().tan();
+    let mu_s = phi_deg.to_radians().tan();
     let rate_at = |s: f64| {
         let (tau, p) = (buoyant_weight * th.sin() * s, buoyant_weight * th.cos() * s);
         let stress = |g: f64| {
@@ -249,9 +263,9 @@ fn flows_at_the_mu_i_speed<T: Real>() {
     {
         f.mu_i = Some(mu_i());
     }
-    let o = run_scene::<T>(&c, &scene, h);
-    let exact = steady_surface_speed(&c, h, Some(mu_i()));
-    let without = steady_surface_speed(&c, h, None);
+    let o = run_scene::<T>(&c, &scene, h, 2.0);
+    let exact = steady_surface_speed(&c, h, PHI_DEG, Some(mu_i()));
+    let without = steady_surface_speed(&c, h, PHI_DEG, None);
     let e = (o.surface_speed - exact) / exact;
     eprintln!(
         "  mu(I): surface speed against the exact {exact:.4} m/s ({without:.4} m/s without the rate dependence): {:+.2}%",
@@ -267,6 +281,57 @@ fn flows_at_the_mu_i_speed<T: Real>() {
         "surface speed {:.4}: mu(I) slows the layer too little (exact {exact:.4}, without it {without:.4} m/s)",
         o.surface_speed
     );
+}
+
+/// A layer where friction alone sets the speed: 25 degrees, the glass beads' mu_s =
+/// tan(20.9 deg) and mu_2 = tan(32.76 deg), I_0 = 0.279, grains of 2 cm, eta = 0.1 Pa s, to
+/// 4 s. The exact steady profile is Bagnold's, at I = I_0 (tan(theta) - mu_s) /
+/// (mu_2 - tan(theta)) = 0.133 at every depth, and 1% of error in the friction moves its
+/// speed by 8%. Particle shifting is off (see the module doc: with it the layer's pressure
+/// rises and the layer slows). Bound: 10%, as for the other layers.
+fn flows_at_bagnold_speed<T: Real>() {
+    let c = BinghamIncline {
+        eta: 0.1,
+        ..case(25.0)
+    };
+    let h = 20.0 * c.dp;
+    let law = MuI {
+        grain_diameter: 0.02,
+        grain_density: 1950.0,
+        limit_angle_deg: 32.76,
+        i0: 0.279,
+    };
+    let mut scene = c.granular_scene(h, 4.0, BEADS_DEG);
+    scene.numerics.shifting = slidewave_core::scene::Shifting::Off;
+    if let Some(f) = scene.fluids[1]
+        .bingham
+        .as_mut()
+        .and_then(|b| b.friction.as_mut())
+    {
+        f.mu_i = Some(law);
+    }
+    let o = run_scene::<T>(&c, &scene, h, 4.0);
+    let exact = steady_surface_speed(&c, h, BEADS_DEG, Some(law));
+    let e = (o.surface_speed - exact) / exact;
+    eprintln!(
+        "  Bagnold layer: surface speed against the exact {exact:.4} m/s: {:+.2}%",
+        100.0 * e
+    );
+    assert!(
+        e.abs() <= 0.10,
+        "surface speed {:.4} against {exact:.4} m/s",
+        o.surface_speed
+    );
+}
+
+#[test]
+fn granular_layer_flows_at_bagnold_speed_f64() {
+    flows_at_bagnold_speed::<f64>();
+}
+
+#[test]
+fn granular_layer_flows_at_bagnold_speed_f32() {
+    flows_at_bagnold_speed::<f32>();
 }
 
 #[test]
