@@ -169,7 +169,11 @@ fn summary<T: Real, const D: usize>(scene: &Scene) -> Result<String, String> {
         counts[m as usize] += 1;
     }
     let size = std::mem::size_of::<T>();
-    let bytes = sim.fluid.len() * ((4 * D + 6) * size + 6)
+    // Per fluid particle (`particles::FluidParticles`): five vectors (position, velocity,
+    // acceleration, shift, shift velocity), eight reals (density, pressure, mass, volume,
+    // viscosity, shear rate, density rate, the shift's density change) and eight bytes
+    // (material, id, two surface flags).
+    let bytes = sim.fluid.len() * ((5 * D + 8) * size + 8)
         + sim.walls.len() * ((3 * D + 4) * size)
         + 16 * sim.fluid.len()
         + sim.pair_list_bytes();

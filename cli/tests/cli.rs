@@ -225,6 +225,17 @@ fn check_says_what_the_scene_sets() {
         text.contains("particle shifting (Lind 2012)           on"),
         "{text}"
     );
+    assert!(text.contains("density by its Taylor correction"), "{text}");
+    let v = d.join("volume.sw");
+    std::fs::write(
+        &v,
+        "dimension 2\nspacing 0.05 m\nduration 1 s\ndomain (0, 0) (2, 2) walls left right bottom\nwater level 0.5 m\nset shifting_density volume\n",
+    )
+    .expect("write");
+    let out = bin().arg("check").arg(&v).output().expect("runs");
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("density by the volume it gives"), "{text}");
     // A granular material's friction angle reads as written, not as the degrees that came
     // back from radians (29.999999999999996).
     let g = d.join("granular.sw");

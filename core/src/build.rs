@@ -212,6 +212,7 @@ pub(crate) fn build_here<T: Real, const D: usize>(
         fluid.acc.push(Vector::zeros());
         fluid.drho.push(T::zero());
         fluid.shift.push(Shift::default());
+        fluid.moved.push(Vector::zeros());
         fluid.surface.push(false);
         fluid.material.push(s.material as u16);
         fluid.id.push(i as u32);

@@ -19,6 +19,7 @@ macro_rules! for_each_array {
         $apply(&mut $s.acc, $arg);
         $apply(&mut $s.drho, $arg);
         $apply(&mut $s.shift, $arg);
+        $apply(&mut $s.moved, $arg);
         $apply(&mut $s.surface, $arg);
         $apply(&mut $s.material, $arg);
         $apply(&mut $s.id, $arg);
@@ -53,6 +54,9 @@ pub struct FluidParticles<T: Real, const D: usize> {
     /// Particle shifting: the shift and density change per metre travelled found by the last
     /// continuity pass (zero when shifting is off), applied in the next drift.
     pub shift: Vec<Shift<T, D>>,
+    /// Particle shifting with `ShiftDensity::Volume`: the shift of the last drift over its dt
+    /// (m/s), which the next continuity pass adds to the particle's velocity (zero otherwise).
+    pub moved: Vec<Vector<T, D>>,
     /// Particle shifting: on the free surface at the last continuity pass (its shift's flag,
     /// kept apart so that the next pass can read the neighbours' flags while it writes).
     pub surface: Vec<bool>,
@@ -182,6 +186,7 @@ mod tests {
                 drho: x,
                 surface: false,
             });
+            f.moved.push(Vector::from_element(2.0 * x));
             f.surface.push(i == 4);
             f.material.push(i as u16);
             f.id.push(10 + i);
@@ -194,6 +199,7 @@ mod tests {
         assert_eq!(f.rho, vec![1001.0, 1002.0, 1004.0]);
         assert_eq!(f.shift[2].dir[0], 4.0);
         assert_eq!(f.shift[1].drho, 2.0);
+        assert_eq!(f.moved[1][0], 4.0);
         assert_eq!(f.surface, vec![false, false, true]);
         assert_eq!(f.vel[0][1], -1.0);
         assert!([f.pres.len(), f.acc.len(), f.drho.len(), f.vol.len()] == [3; 4]);

@@ -4,7 +4,9 @@
 //! no other module re-derives a choice from the flags.
 
 use crate::physics::{continuity, momentum};
-use crate::scene::{BodyMotion, PressureScheme, Scene, Shifting, ViscousSolver, WallModel};
+use crate::scene::{
+    BodyMotion, PressureScheme, Scene, ShiftDensity, Shifting, ViscousSolver, WallModel,
+};
 use serde::Serialize;
 use std::fmt;
 
@@ -43,6 +45,9 @@ pub struct ModelPlan {
     /// it for `Shifting::On`; `Auto` is decided from the initial free surface once the
     /// particles are placed (`with_free_surface`).
     pub shifting: bool,
+    /// With shifting, the density follows the room the shift gives (`ShiftDensity::Volume`)
+    /// instead of the Taylor correction of the density field.
+    pub shift_volume: bool,
     /// Periodic axes.
     pub periodic: Vec<bool>,
     /// Rigid bodies and their motions ("name: sliding"), empty when the scene has none: only
@@ -110,6 +115,7 @@ impl ModelPlan {
             implicit_viscosity,
             harmonic_viscosity: scene.fluids.len() > 1,
             shifting: scene.numerics.shifting == Shifting::On,
+            shift_volume: scene.numerics.shifting_density == ShiftDensity::Volume,
             periodic: scene.periodic.clone(),
             bodies: scene
                 .bodies
@@ -135,6 +141,16 @@ impl ModelPlan {
                 .collect(),
             body_spacings: Vec::new(),
             body_still_water: Vec::new(),
+        }
+    }
+
+    /// The continuity pass's `SHIFT` parameter: [`continuity::NO_SHIFT`],
+    /// [`continuity::SHIFT_TAYLOR`] or [`continuity::SHIFT_VOLUME`].
+    pub fn shift_mode(&self) -> u8 {
+        match (self.shifting, self.shift_volume) {
+            (false, _) => continuity::NO_SHIFT,
+            (true, false) => continuity::SHIFT_TAYLOR,
+            (true, true) => continuity::SHIFT_VOLUME,
         }
     }
 
@@ -260,8 +276,10 @@ impl fmt::Display for ModelPlan {
         writeln!(
             f,
             "  particle shifting (Lind 2012)           {}",
-            if self.shifting {
-                "on, along the surface at a free surface"
+            if self.shifting && self.shift_volume {
+                "on, along the surface at a free surface; density by the volume it gives"
+            } else if self.shifting {
+                "on, along the surface at a free surface; density by its Taylor correction"
             } else {
                 "off"
             }

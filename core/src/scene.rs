@@ -264,6 +264,18 @@ pub enum Shifting {
     Off,
 }
 
+/// How a shifted particle's density follows its shift (`physics::shifting`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum ShiftDensity {
+    /// The Taylor correction of Lind et al. (2012), rho_a += delta r_a . grad rho_a: the
+    /// density field carried to the particle's new place (the default).
+    #[default]
+    Taylor,
+    /// The room the shift gives: the continuity pass takes each particle's velocity as
+    /// v_a + delta r_a / dt, so that the volumes m / rho follow the particles' spacing.
+    Volume,
+}
+
 /// How the pressure term and the density are stabilised.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum PressureScheme {
@@ -322,6 +334,9 @@ pub struct Numerics {
     /// Shifting coefficient A of delta r = -A h |v| dt grad C (default 2).
     #[serde(default = "default_shifting_coef")]
     pub shifting_coef: f64,
+    /// How a shifted particle's density follows its shift (default the Taylor correction).
+    #[serde(default)]
+    pub shifting_density: ShiftDensity,
     /// Cap K on a particle's own pressure in the pressure term's zeroth-order part, in units
     /// of rho_a |g| h (default none: the symmetric term as it is). See
     /// `physics::momentum::own_pressure`; only with the classic scheme, gravity and no rigid
@@ -387,6 +402,7 @@ impl Default for Numerics {
             pressure_scheme: PressureScheme::Classic,
             shifting: Shifting::Auto,
             shifting_coef: DEFAULT_SHIFTING_COEF,
+            shifting_density: ShiftDensity::Taylor,
             own_pressure_cap: None,
             wall_height: WallHeight::Reach,
             reorder_every: 25,

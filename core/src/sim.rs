@@ -13,7 +13,9 @@
 //! acoustic part of the scheme the symplectic Stormer-Verlet method. With particle shifting
 //! the drift adds the shift found by the previous step's continuity pass
 //! (`physics::shifting`): x^{n+1} = x^n + dt v^{n+1/2} + delta r^n, and the density its
-//! Taylor correction delta r^n . grad rho^n before the continuity pass.
+//! Taylor correction delta r^n . grad rho^n before the continuity pass, or, with
+//! `ShiftDensity::Volume`, the continuity pass takes each particle's velocity as
+//! v^{n+1/2} + delta r^n / dt, the velocity it moved at.
 
 use crate::bodies::Body;
 use crate::eos::Tait;
@@ -177,6 +179,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             visc: &f.visc,
             material: &f.material,
             surface: &f.surface,
+            moved: &f.moved,
         }
     }
 
@@ -446,11 +449,12 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             acc,
             rho,
             shift,
+            moved,
             ..
         } = &mut self.fluid;
         let Some(hi) = pos_hi.as_mut() else { return };
         let grid = &self.fluid_grid;
-        let shifting = self.plan.shifting;
+        let (shifting, volume) = (self.plan.shifting, self.plan.shift_volume);
         let max_shift = self.params.max_shift;
         pos.par_iter_mut()
             .zip(hi.par_iter_mut())
@@ -458,14 +462,15 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             .zip(acc.par_iter())
             .zip(rho.par_iter_mut())
             .zip(shift.par_iter())
+            .zip(moved.par_iter_mut())
             .with_min_len(1024)
-            .for_each(|(((((x, h), v), a), r), s)| {
+            .for_each(|((((((x, h), v), a), r), s), m)| {
                 *v += a * half;
                 *h += (*v * dt).map(|c| c.to_f64());
                 if shifting {
                     let (dx, drho) = s.step(v.norm() * dt, max_shift);
                     *h += dx.map(|c| c.to_f64());
-                    *r += drho;
+                    shift_density(volume, dx, drho, dt, r, m);
                 }
                 grid.wrap_f64(h);
                 *x = h.map(T::of);
@@ -505,24 +510,26 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 acc,
                 rho,
                 shift,
+                moved,
                 ..
             } = &mut self.fluid;
             let grid = &self.fluid_grid;
-            let shifting = self.plan.shifting;
+            let (shifting, volume) = (self.plan.shifting, self.plan.shift_volume);
             let max_shift = self.params.max_shift;
             pos.par_iter_mut()
                 .zip(vel.par_iter_mut())
                 .zip(acc.par_iter())
                 .zip(rho.par_iter_mut())
                 .zip(shift.par_iter())
+                .zip(moved.par_iter_mut())
                 .with_min_len(1024)
-                .for_each(|((((x, v), a), r), s)| {
+                .for_each(|(((((x, v), a), r), s), m)| {
                     *v += a * half;
                     *x += *v * dt;
                     if shifting {
                         let (dx, drho) = s.step(v.norm() * dt, max_shift);
                         *x += dx;
-                        *r += drho;
+                        shift_density(volume, dx, drho, dt, r, m);
                     }
                     grid.wrap(x);
                 });
@@ -708,7 +715,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         const_dispatch!(continuity::run::<T, D>[
             diffusion => [continuity::NO_DIFFUSION, continuity::DELTA_SPH, continuity::RIEMANN],
             p.dummy_walls() => [false, true],
-            p.shifting => [false, true]
+            p.shift_mode() => [continuity::NO_SHIFT, continuity::SHIFT_TAYLOR, continuity::SHIFT_VOLUME]
         ](&consts, inner, contact, out, sh));
         self.fluid.drho = drho;
         self.fluid.shift = shift;
@@ -1014,5 +1021,26 @@ impl<T: Real, const D: usize> KernelVisitor<T> for Walk<'_, T, D> {
             &s.walls.pos,
         );
         (inner, contact)
+    }
+}
+
+/// How a drift's shift `dx` reaches the density (`physics::shifting`): with `volume` its
+/// velocity over the step `dt` goes to `moved` for the continuity pass (zero for an empty
+/// step); otherwise the density `rho` takes the shift's Taylor correction `drho`.
+#[inline(always)]
+fn shift_density<T: Real, const D: usize>(
+    volume: bool,
+    dx: Vector<T, D>,
+    drho: T,
+    dt: T,
+    rho: &mut T,
+    moved: &mut Vector<T, D>,
+) {
+    if !volume {
+        *rho += drho;
+    } else if dt > T::zero() {
+        *moved = dx / dt;
+    } else {
+        *moved = Vector::zeros();
     }
 }

@@ -648,6 +648,39 @@ fn excluded_mass_shifting_and_scheme_settings() {
 }
 
 #[test]
+fn shifting_density_setting() {
+    use slidewave_core::scene::ShiftDensity;
+    let w = "water level 1 m\n";
+    let density = |extra: &str| {
+        ok(&format!("{BASE}{w}{extra}"))
+            .scene
+            .numerics
+            .shifting_density
+    };
+    assert_eq!(density(""), ShiftDensity::Taylor);
+    assert_eq!(
+        density("set shifting_density volume\n"),
+        ShiftDensity::Volume
+    );
+    assert_eq!(
+        density("set shifting_density taylor\n"),
+        ShiftDensity::Taylor
+    );
+    error_at(
+        &format!("{BASE}{w}set shifting_density on\n"),
+        7,
+        22,
+        "taylor or volume",
+    );
+    error_at(
+        &format!("{BASE}{w}set shifting_density mass\n"),
+        7,
+        22,
+        "takes a word",
+    );
+}
+
+#[test]
 fn own_pressure_cap_setting() {
     let w = "water level 1 m\n";
     let cap = |extra: &str| {

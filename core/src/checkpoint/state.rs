@@ -303,6 +303,8 @@ pub(super) fn decode<T: Real, const D: usize>(
         })
         .collect();
     f.surface = flags.iter().map(|&b| b & 2 != 0).collect();
+    // Read only between a drift and the continuity pass of the same step.
+    f.moved = vec![nalgebra::SVector::zeros(); n];
     same_length(n, &[d.count(8)?])?;
     f.material = Vec::with_capacity(n);
     for _ in 0..n {

@@ -1,5 +1,7 @@
 //! Continuity pass with density diffusion (inner pairs) and dummy walls (contact pairs); with
-//! particle shifting it also gathers the concentration sums of `shifting` at the same pairs.
+//! particle shifting it also gathers the concentration sums of `shifting` at the same pairs,
+//! and in the shift's volume form takes each particle's velocity as the velocity it moved at,
+//! shift included.
 
 use super::shifting::{Shift, ShiftSums};
 use super::{Contact, Inner, MIN_CHUNK, pair};
@@ -31,13 +33,23 @@ pub const DELTA_SPH: u8 = 1;
 /// material.
 pub const RIEMANN: u8 = 2;
 
-/// drho_a/dt for every fluid particle into `out`, and with `SHIFT` its shift
+/// No particle shifting (the continuity pass's `SHIFT` parameter).
+pub const NO_SHIFT: u8 = 0;
+/// Particle shifting whose density change is the Taylor correction applied in the drift: the
+/// pass gathers the density gradient along with the shift's sums.
+pub const SHIFT_TAYLOR: u8 = 1;
+/// Particle shifting whose density follows the room the shift gives: each particle's velocity
+/// here is the one it moved at, v + `moved` (`shifting`).
+pub const SHIFT_VOLUME: u8 = 2;
+
+/// drho_a/dt for every fluid particle into `out`, and with shifting its shift
 /// (`shifting::ShiftSums::shift`) into `shift` (left as it is otherwise).
 ///
 /// `DIFFUSION`: [`NO_DIFFUSION`], [`DELTA_SPH`] or [`RIEMANN`], within a phase; `DUMMY`: walls
 /// take part as particles moving with the wall's velocity and with the density of their
-/// extrapolated pressure (Adami et al. 2012).
-pub fn run<T: Real, const D: usize, const DIFFUSION: u8, const DUMMY: bool, const SHIFT: bool>(
+/// extrapolated pressure (Adami et al. 2012); `SHIFT`: [`NO_SHIFT`], [`SHIFT_TAYLOR`] or
+/// [`SHIFT_VOLUME`].
+pub fn run<T: Real, const D: usize, const DIFFUSION: u8, const DUMMY: bool, const SHIFT: u8>(
     c: &ContinuityConsts<'_, T, D>,
     inner: Inner<'_, T, D>,
     contact: Contact<'_, T, D>,
@@ -51,7 +63,13 @@ pub fn run<T: Real, const D: usize, const DIFFUSION: u8, const DUMMY: bool, cons
         .enumerate()
         .with_min_len(MIN_CHUNK)
         .for_each(|(a, (out, shift))| {
-            let va = fluid.vel[a];
+            // With the volume form each particle moved at v + moved in the drift just done,
+            // and its density follows the room that motion gives it (`shifting`).
+            let va = if SHIFT == SHIFT_VOLUME {
+                fluid.vel[a] + fluid.moved[a]
+            } else {
+                fluid.vel[a]
+            };
             let rho_a = fluid.rho[a];
             let mat_a = fluid.material[a];
             let hydro = c.hydro[mat_a as usize];
@@ -61,11 +79,16 @@ pub fn run<T: Real, const D: usize, const DIFFUSION: u8, const DUMMY: bool, cons
             for p in inner.pairs.of(a, fluid.pos[a], fluid.pos) {
                 let (b, r, f) = (p.b(), p.r, p.f);
                 let vol_b = fluid.vol[b];
-                d += pair::continuity(rho_a, vol_b, &(va - fluid.vel[b]), f, &r);
-                if SHIFT {
+                let vb = if SHIFT == SHIFT_VOLUME {
+                    fluid.vel[b] + fluid.moved[b]
+                } else {
+                    fluid.vel[b]
+                };
+                d += pair::continuity(rho_a, vol_b, &(va - vb), f, &r);
+                if SHIFT != NO_SHIFT {
                     sums.add(vol_b, f, &r);
                     sums.near_surface |= fluid.surface[b];
-                    if fluid.material[b] == mat_a {
+                    if SHIFT == SHIFT_TAYLOR && fluid.material[b] == mat_a {
                         sums.add_density(vol_b, f, &r, fluid.rho[b] - rho_a);
                     }
                 }
@@ -91,20 +114,20 @@ pub fn run<T: Real, const D: usize, const DIFFUSION: u8, const DUMMY: bool, cons
                     );
                 }
             }
-            if DUMMY || SHIFT {
+            if DUMMY || SHIFT != NO_SHIFT {
                 for p in contact.pairs.of(a, fluid.pos[a], walls.pos) {
                     let (w, r, f) = (p.b(), p.r, p.f);
                     let vol_w = walls.vol[w];
                     if DUMMY {
                         d += pair::continuity(rho_a, vol_w, &(va - walls.vel[w]), f, &r);
                     }
-                    if SHIFT {
+                    if SHIFT != NO_SHIFT {
                         sums.add(vol_w, f, &r);
                     }
                 }
             }
             *out = d;
-            if SHIFT {
+            if SHIFT != NO_SHIFT {
                 *shift = sums.shift(c.shift_coef_h);
             }
         });

@@ -96,6 +96,8 @@ pub struct FluidView<'a, T: Real, const D: usize> {
     /// On the free surface at the last continuity pass (particle shifting; all false when
     /// shifting is off).
     pub surface: &'a [bool],
+    /// The shift of the last drift over its dt (particle shifting; zeros otherwise).
+    pub moved: &'a [Vector<T, D>],
 }
 
 /// Read-only view of the wall fields a pass needs.

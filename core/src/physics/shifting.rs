@@ -23,12 +23,43 @@
 //! error 3.5 spacings down rose from 0.3% to 0.8% over 5 s. A particle whose L cannot be
 //! inverted is not shifted either.
 //!
-//! The density of a shifted particle is carried to its new place by the first-order Taylor
-//! correction of Lind et al. (2012), rho_a += delta r_a . grad rho_a, with
-//! grad rho_a = sum_b V_b (rho_b - rho_a) grad_a W_ab over the particles of its own material
-//! (across a material interface the density jumps, and a particle does not change material).
-//! Without it, every shift across the hydrostatic gradient leaves a density error of
-//! rho0 g |delta r| / c0^2.
+//! The density of a shifted particle follows its shift in one of two ways
+//! (`scene::ShiftDensity`, `set shifting_density taylor|volume`):
+//! - **Taylor** (the default): the density field is carried to the particle's new place by
+//!   the first-order Taylor correction of Lind et al. (2012), rho_a += delta r_a . grad rho_a,
+//!   with grad rho_a = sum_b V_b (rho_b - rho_a) grad_a W_ab over the particles of its own
+//!   material (across a material interface the density jumps, and a particle does not change
+//!   material). Without it, every shift across the hydrostatic gradient leaves a density error
+//!   of rho0 g |delta r| / c0^2. But the volumes m / rho do not follow the shift: where shifts
+//!   spread the particles, each takes more room than its volume says, and nothing gives that
+//!   back. In a long sheared layer the error grows. In the Bagnold layer of the granular
+//!   tests (20 spacings of soil under water, 0.2 m/s at its top), over 6 s the soil's kernel
+//!   sum sum_b V_b W_ab fell from 1.005 to 0.995 with rho unchanged and its top rose by
+//!   0.8 mm. Its pressure rose by 5.5 Pa/s at every depth: by 6 s it stood 5.8% above the
+//!   grains' load at the bed and 9.5% above it at mid-depth. Its friction rose with it, and
+//!   the layer slowed from 0.172 to 0.131 m/s between 2 and 6 s.
+//! - **Volume**: the density follows the room the shift gives. A particle's mass is fixed,
+//!   so its density is its mass over the room it takes among its neighbours. The continuity
+//!   pass therefore takes each particle's velocity as w_a = v_a + delta r_a / dt, the velocity
+//!   it moved at in the drift just done, in drho_a/dt = rho_a sum_b V_b (w_a - w_b) .
+//!   grad_a W_ab, with w = v for wall and body particles, which are not shifted. This is the
+//!   continuity equation of the transport velocity in the quasi-Lagrangian form of Oger,
+//!   Marrone, Le Touze & de Leffe (2016), without that form's mass fluxes, since the masses
+//!   here stay fixed. The Bagnold layer then keeps its pressure (+1.1% of the grains' load over the
+//!   lower half at 6 s, `granular::granular_layer_flows_at_bagnold_speed_*`) and its speed
+//!   (-5.1% against the exact profile; -6.4% without shifting). But each shift now changes
+//!   the densities, and that is acoustic noise: at 0.02 m the Buchner dam break's wall
+//!   gauge at 0.12 m has a noise of 0.093 rho g H against 0.063 (f64), and the Re ~ 125
+//!   channel's largest transverse velocity is 4.5% of the peak against 0.02%. In a
+//!   viscoplastic soil that noise adds to the shear rate and lowers the plastic viscosity
+//!   tau_y / gamma_dot, so granular flows run faster: the 40 degree incline at +6.2%
+//!   against the exact speed (Taylor -0.7%, no shifting +1.3%), the column collapse's
+//!   runout +9.0% / +9.7% against Lube et al. (Taylor -1.1% / -0.5%), and NTHMP benchmark
+//!   4's coarse WG1 trough at -0.25 cm, shallower than its crest (Taylor -0.32 cm). With
+//!   a quarter of the shift (`set shifting_coef 0.5`) that incline runs at +3.4% and the
+//!   benchmark's trough is back at -0.29 cm. So the
+//!   volume form is for long sheared flows; the default stays with the Taylor form, which
+//!   the validated cases were measured with.
 //!
 //! What it changes in conservation. Masses are fixed and the shift moves particles without
 //! changing their velocity, so total mass and total linear momentum sum_a m_a v_a are
@@ -36,7 +67,7 @@
 //! velocity is not Taylor-corrected, which would break momentum conservation), so the
 //! velocity field is smoothed like a diffusion of order A h |v| dt per step, angular momentum
 //! changes by sum_a m_a delta r_a x v_a, and the potential energy by sum_a m_a g . delta r_a.
-//! The density correction changes each particle's volume m / rho, not its mass. Between two
+//! Either density change alters each particle's volume m / rho, not its mass. Between two
 //! fluid materials the shift treats the other material as filled space, so it regularises the
 //! spacing without pulling the phases together; the interface still diffuses by the shift's
 //! own small displacement.

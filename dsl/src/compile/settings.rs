@@ -7,7 +7,7 @@ use crate::error::Result;
 use crate::units::{self, NONE, describe};
 use pest::iterators::Pair;
 use slidewave_core::scene::{
-    Numerics, PressureScheme, Shifting, ViscousSolver, WallHeight, WallModel,
+    Numerics, PressureScheme, ShiftDensity, Shifting, ViscousSolver, WallHeight, WallModel,
 };
 use std::ops::Range;
 
@@ -63,6 +63,19 @@ pub(super) fn set(
                 n.shifting = Shifting::Off;
                 Ok(())
             }
+            ("shifting_density", "taylor") => {
+                n.shifting_density = ShiftDensity::Taylor;
+                Ok(())
+            }
+            ("shifting_density", "volume") => {
+                n.shifting_density = ShiftDensity::Volume;
+                Ok(())
+            }
+            ("shifting_density", _) => cx.err(
+                vsp,
+                format!("`shifting_density` is taylor or volume, not `{word}`"),
+                "set shifting_density volume (or taylor, the default)",
+            ),
             ("scheme", "classic") => {
                 n.pressure_scheme = PressureScheme::Classic;
                 Ok(())
@@ -97,11 +110,19 @@ pub(super) fn set(
             _ => cx.err(
                 vsp,
                 format!("`{}` takes a number", key.0),
-                "only wall_model (repulsive, dummy), viscosity (auto, explicit, implicit), shifting (auto, on, off), scheme (classic, riemann) and wall_height (reach, top, or a height) take a word",
+                "only wall_model (repulsive, dummy), viscosity (auto, explicit, implicit), shifting (auto, on, off), shifting_density (taylor, volume), scheme (classic, riemann) and wall_height (reach, top, or a height) take a word",
             ),
         };
     }
-    if ["wall_model", "viscosity", "shifting", "scheme"].contains(&key.0.as_str()) {
+    if [
+        "wall_model",
+        "viscosity",
+        "shifting",
+        "shifting_density",
+        "scheme",
+    ]
+    .contains(&key.0.as_str())
+    {
         return cx.err(
             vsp,
             format!("{} takes a word, not a number", key.0),
@@ -109,6 +130,7 @@ pub(super) fn set(
                 "wall_model" => "set wall_model dummy",
                 "viscosity" => "set viscosity implicit",
                 "scheme" => "set scheme riemann",
+                "shifting_density" => "set shifting_density volume",
                 _ => "set shifting on (the coefficient is `set shifting_coef 2`)",
             },
         );
@@ -228,7 +250,7 @@ pub(super) fn set(
             n.wall_repulsion = Some(q.value);
         }
         other => {
-            return cx.err(key.1, format!("unknown setting `{other}`"), "settings: cfl, force_coef, viscous_coef, sound_speed_factor, delta, artificial_viscosity, max_speed, max_excluded, shifting, shifting_coef, own_pressure_cap, scheme, wall_repulsion, wall_model, wall_height, viscosity");
+            return cx.err(key.1, format!("unknown setting `{other}`"), "settings: cfl, force_coef, viscous_coef, sound_speed_factor, delta, artificial_viscosity, max_speed, max_excluded, shifting, shifting_coef, shifting_density, own_pressure_cap, scheme, wall_repulsion, wall_model, wall_height, viscosity");
         }
     }
     Ok(())
