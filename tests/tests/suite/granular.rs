@@ -35,18 +35,21 @@
 //! A layer where friction alone sets the speed (`flows_at_bagnold_speed`: 25 degrees,
 //! mu_s = tan(20.9 deg), mu_2 = tan(32.76 deg), eta = 0.1 Pa s) has Bagnold's profile, whose
 //! speed is proportional to I = I_0 (tan(theta) - mu_s) / (mu_2 - tan(theta)), so 1% of error
-//! in the friction moves it by 8%. With particle shifting off its surface reaches 0.188 m/s
-//! at 2 s, 0.193 m/s at 4 s and 0.192 m/s at 6 s, against the exact 0.2057 m/s: -6.0% (f64)
-//! / -6.1% (f32) at 4 s. With shifting on (the scene's default, for the water's free surface) it
-//! reached 0.172 m/s at 2 s and slowed to 0.153 m/s at 4 s and 0.131 m/s at 6 s (f64), and
-//! its p' rose with time: the soil's mean p - p_w in rows of one spacing, against
-//! rho' g cos(theta) (H - z), went from +1.3% to +5.8% at the bed and from +2.2% to +9.6% at
-//! mid-depth between 0.5 and 6 s, and stood 31% to 54% high 1.5 spacings below the top.
-//! Without shifting it stayed within 1.7% at the bed and mid-depth, and 6% to 15% low
-//! 1.5 spacings below the top. Why shifting raises the pressure of a long sheared layer is
-//! not found; the benchmark slides of `nthmp_bm4` and `nthmp_bm5` at 1 cm change little
-//! without it (WG1 0.27 / -0.29 cm against 0.29 / -0.32 cm, and 2.89 / -0.01 cm against
-//! 2.92 / -0.04 cm).
+//! in the friction moves it by 8%. It runs 6 s, sheared all the while, and showed that the
+//! shift's default Taylor correction of the density lets the volumes drift from the particles'
+//! spacing (`physics::shifting`): with it the soil's pressure rose by 5.5 Pa/s at every depth
+//! (the soil's mean p - p_w in rows of one spacing, against rho' g cos(theta) (H - z), went
+//! from +1.3% to +5.8% at the bed and from +2.2% to +9.5% at mid-depth between 0.5 and 6 s),
+//! and the surface slowed from 0.172 m/s at 2 s to 0.131 m/s at 6 s (f64; the test's own
+//! figures with it: grain load +6.6% over the lower half, speed -36.7%). So the test runs
+//! with the shift's volume form (`set shifting_density volume`). At 6 s the surface moves at
+//! 0.1951 / 0.1966 m/s (f64 / f32) against the exact 0.2057 m/s (-5.1% / -4.4%), and the
+//! grain load of the lower half of the layer is +1.1% in both. Without shifting: 0.1925 m/s
+//! at 6 s (-6.4%, f64), the pressure within 1.7% at the bed and mid-depth. The other layers
+//! here run 2 s with the default form; with the volume form the 40 degree layer runs at
+//! +6.2% / +5.7% (f64 / f32) and the mu(I) layer at +7.0% / +6.6%, and the 10 spacing layer
+//! at 20 degrees creeps at 2.0x / 2.2x the law's creep (the shift's density changes add
+//! noise, which lowers the plastic viscosity tau_y / gamma_dot).
 //!
 //! Column: see `column_runout`.
 
@@ -76,6 +79,9 @@ fn case(slope_deg: f64) -> BinghamIncline {
 struct Outcome {
     max_displacement: f64,
     surface_speed: f64,
+    /// The lower half's grain load error: the sum over its soil particles of p - p_w less
+    /// rho' g cos(theta) (H - z), over the sum of rho' g cos(theta) (H - z).
+    load_error: f64,
 }
 
 /// Runs the layer for 2 s; the largest unwrapped displacement of a soil particle and the mean
@@ -124,17 +130,47 @@ fn run_scene<T: Real>(
         .map(|((_, v), _)| v[0].to_f64())
         .collect();
     let surface_speed = surface.iter().sum::<f64>() / surface.len() as f64;
+    let load_error = grain_load_error(c, &sim, top);
     eprintln!(
-        "granular incline {} {slope_deg} deg, layer {top:.3} m: {steps} steps, largest soil displacement {:.4} dp ({:.4} dp along the slope, {:.4} dp normal to it), surface speed {surface_speed:.3e} m/s",
+        "granular incline {} {slope_deg} deg, layer {top:.3} m: {steps} steps, largest soil displacement {:.4} dp ({:.4} dp along the slope, {:.4} dp normal to it), surface speed {surface_speed:.3e} m/s, grain load of the lower half {:+.2}%",
         T::NAME,
         max_displacement / c.dp,
         max_along / c.dp,
-        max_normal / c.dp
+        max_normal / c.dp,
+        100.0 * load_error
     );
     Outcome {
         max_displacement,
         surface_speed,
+        load_error,
     }
+}
+
+/// [`Outcome::load_error`] of the soil (material 1) `top` thick on the incline `c`, with the
+/// pore water hydrostatic from the level the lattice fills, as the scene's friction takes it.
+fn grain_load_error<T: Real>(
+    c: &BinghamIncline,
+    sim: &slidewave_core::Simulation<T, 2>,
+    top: f64,
+) -> f64 {
+    let g_n = 9.81 * c.slope_deg.to_radians().cos();
+    let level = slidewave_core::geometry::filled_level(top + c.water_depth, c.dp);
+    let (mut miss, mut load) = (0.0, 0.0);
+    for ((x, p), m) in sim
+        .fluid
+        .pos
+        .iter()
+        .zip(&sim.fluid.pres)
+        .zip(&sim.fluid.material)
+    {
+        let z = x[1].to_f64();
+        if *m == 1 && z < 0.5 * top {
+            let grains = (c.rho_soil - c.rho_water) * g_n * (top - z);
+            miss += p.to_f64() - c.rho_water * g_n * (level - z) - grains;
+            load += grains;
+        }
+    }
+    miss / load
 }
 
 /// Surface speed (m/s) at which the regularised law lets a layer `h` thick creep below
@@ -285,10 +321,13 @@ fn flows_at_the_mu_i_speed<T: Real>() {
 
 /// A layer where friction alone sets the speed: 25 degrees, the glass beads' mu_s =
 /// tan(20.9 deg) and mu_2 = tan(32.76 deg), I_0 = 0.279, grains of 2 cm, eta = 0.1 Pa s, to
-/// 4 s. The exact steady profile is Bagnold's, at I = I_0 (tan(theta) - mu_s) /
-/// (mu_2 - tan(theta)) = 0.133 at every depth, and 1% of error in the friction moves its
-/// speed by 8%. Particle shifting is off (see the module doc: with it the layer's pressure
-/// rises and the layer slows). Bound: 10%, as for the other layers.
+/// 6 s, with particle shifting on (the scene's default, for the water's free surface) in its
+/// volume form (`scene::ShiftDensity::Volume`). The exact steady profile is Bagnold's, at I = I_0 (tan(theta) - mu_s) / (mu_2 - tan(theta)) =
+/// 0.133 at every depth, and 1% of error in the friction moves its speed by 8%. Bounds: the
+/// surface speed within 10%, as for the other layers, and the grain load of the lower half
+/// of the layer within 3% (see the module doc: the shift's default Taylor form lets it grow
+/// to +6.6% by 6 s here, and the speed falls to -36.7%; without shifting it stays within
+/// 2%).
 fn flows_at_bagnold_speed<T: Real>() {
     let c = BinghamIncline {
         eta: 0.1,
@@ -301,8 +340,8 @@ fn flows_at_bagnold_speed<T: Real>() {
         limit_angle_deg: 32.76,
         i0: 0.279,
     };
-    let mut scene = c.granular_scene(h, 4.0, BEADS_DEG);
-    scene.numerics.shifting = slidewave_core::scene::Shifting::Off;
+    let mut scene = c.granular_scene(h, 6.0, BEADS_DEG);
+    scene.numerics.shifting_density = slidewave_core::scene::ShiftDensity::Volume;
     if let Some(f) = scene.fluids[1]
         .bingham
         .as_mut()
@@ -310,7 +349,7 @@ fn flows_at_bagnold_speed<T: Real>() {
     {
         f.mu_i = Some(law);
     }
-    let o = run_scene::<T>(&c, &scene, h, 4.0);
+    let o = run_scene::<T>(&c, &scene, h, 6.0);
     let exact = steady_surface_speed(&c, h, BEADS_DEG, Some(law));
     let e = (o.surface_speed - exact) / exact;
     eprintln!(
@@ -321,6 +360,11 @@ fn flows_at_bagnold_speed<T: Real>() {
         e.abs() <= 0.10,
         "surface speed {:.4} against {exact:.4} m/s",
         o.surface_speed
+    );
+    assert!(
+        o.load_error.abs() <= 0.03,
+        "grain load of the lower half {:+.2}%",
+        100.0 * o.load_error
     );
 }
 
