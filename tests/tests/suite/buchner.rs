@@ -30,6 +30,20 @@
 //! | 0.01 m | f32 | 0.70 (1.02x) | 0.542 (+0.4%) | 0.30 (0.44x) | 0.358 (-33.8%) | 0.051 / 0.034 | 0.36 (1.55x) | 0.226 (+19%) |
 //! | 0.005 m | f64 | 0.54 (0.78x) | 0.554 (+2.7%) | 0.23 (0.33x) | 0.366 (-32.2%) | 0.050 / 0.035 | 0.33 (1.41x) | 0.225 (+19%) |
 //! | 0.005 m | f32 | 0.55 (0.79x) | 0.557 (+3.1%) | 0.24 (0.35x) | 0.369 (-31.8%) | 0.043 / 0.030 | 0.50 (2.11x) | 0.227 (+19%) |
+//! | 0.02 m | f64, volume form | 0.67 (0.96x) | 0.488 (-9.6%) | 0.31 (0.45x) | 0.329 (-39.1%) | 0.093 / 0.060 | 0.31 (1.32x) | 0.208 (+9.6%) |
+//! | 0.02 m | f32, volume form | 0.77 (1.12x) | 0.491 (-9.0%) | 0.34 (0.50x) | 0.326 (-39.7%) | 0.074 / 0.048 | 0.35 (1.49x) | 0.209 (+9.8%) |
+//! | 0.01 m | f64, volume form | 0.56 (0.81x) | 0.530 (-1.8%) | 0.25 (0.36x) | 0.351 (-35.0%) | 0.053 / 0.038 | 0.35 (1.47x) | 0.217 (+14%) |
+//! | 0.01 m | f32, volume form | 0.60 (0.87x) | 0.529 (-2.0%) | 0.26 (0.37x) | 0.350 (-35.2%) | 0.042 / 0.028 | 0.35 (1.49x) | 0.218 (+15%) |
+//!
+//! The rows marked "volume form" ran with `set shifting_density volume` added to the scenario
+//! (the shift's density follows the room it gives, `physics::shifting`; the scenario keeps
+//! the default Taylor form). With it P1 at 0.12 m meets both targets at 0.01 m in both
+//! precisions (the f64 first peak 0.81x, where the default gives 0.75x), P2's mean comes down
+//! from +20% to +14% at 0.01 m and to +10% at 0.02 m, and at 0.16 m nothing changes. Its
+//! cost is noise: at 0.02 m the largest jump between two samples at 0.12 m is 0.18 rho g H
+//! in f64 (0.07 with the default), near the default suite's 0.2 bound, and the gauges then
+//! miss 12.8% of the right wall's impulse (8.6% with the default;
+//! `buchner_gauges_balance_the_fluid_momentum_*`).
 //!
 //! At 0.005 m (H/120, 32,208 particles, run to the scenario's T* = 7.3) f64 and f32, whose
 //! sums round differently, agree on the first peak at 0.12 m to 0.007 rho g H, where at
