@@ -449,7 +449,6 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             acc,
             rho,
             shift,
-            moved,
             ..
         } = &mut self.fluid;
         let Some(hi) = pos_hi.as_mut() else { return };
@@ -462,20 +461,44 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             .zip(acc.par_iter())
             .zip(rho.par_iter_mut())
             .zip(shift.par_iter())
-            .zip(moved.par_iter_mut())
             .with_min_len(1024)
-            .for_each(|((((((x, h), v), a), r), s), m)| {
+            .for_each(|(((((x, h), v), a), r), s)| {
                 *v += a * half;
                 *h += (*v * dt).map(|c| c.to_f64());
                 if shifting {
                     let (dx, drho) = s.step(v.norm() * dt, max_shift);
                     *h += dx.map(|c| c.to_f64());
-                    shift_density(volume, dx, drho, dt, r, m);
+                    if !volume {
+                        *r += drho;
+                    }
                 }
                 grid.wrap_f64(h);
                 *x = h.map(T::of);
                 // A position just below a periodic end in f64 can round onto it in T.
                 grid.wrap(x);
+            });
+    }
+
+    /// With the shift's volume form (`scene::ShiftDensity::Volume`): each particle's shift
+    /// in the drift just done, over `dt`, into `moved` for the continuity pass (zero for an
+    /// empty step). The shift is found again as the drift found it, from the same half-step
+    /// velocity, so that the drift of the default form carries no extra array.
+    fn record_shift_velocities(&mut self, dt: T) {
+        let max_shift = self.params.max_shift;
+        let FluidParticles {
+            vel, shift, moved, ..
+        } = &mut self.fluid;
+        moved
+            .par_iter_mut()
+            .zip(vel.par_iter())
+            .zip(shift.par_iter())
+            .with_min_len(1024)
+            .for_each(|((m, v), s)| {
+                *m = if dt > T::zero() {
+                    s.step(v.norm() * dt, max_shift).0 / dt
+                } else {
+                    Vector::zeros()
+                };
             });
     }
 
@@ -510,7 +533,6 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 acc,
                 rho,
                 shift,
-                moved,
                 ..
             } = &mut self.fluid;
             let grid = &self.fluid_grid;
@@ -521,18 +543,22 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 .zip(acc.par_iter())
                 .zip(rho.par_iter_mut())
                 .zip(shift.par_iter())
-                .zip(moved.par_iter_mut())
                 .with_min_len(1024)
-                .for_each(|(((((x, v), a), r), s), m)| {
+                .for_each(|((((x, v), a), r), s)| {
                     *v += a * half;
                     *x += *v * dt;
                     if shifting {
                         let (dx, drho) = s.step(v.norm() * dt, max_shift);
                         *x += dx;
-                        shift_density(volume, dx, drho, dt, r, m);
+                        if !volume {
+                            *r += drho;
+                        }
                     }
                     grid.wrap(x);
                 });
+        }
+        if self.plan.shifting && self.plan.shift_volume {
+            self.record_shift_velocities(dt);
         }
         clock = self.phase_times.lap(Phase::Integrate, clock);
         // With a skin the fluid is reordered when its candidates are gathered again (`skin`).
@@ -1021,26 +1047,5 @@ impl<T: Real, const D: usize> KernelVisitor<T> for Walk<'_, T, D> {
             &s.walls.pos,
         );
         (inner, contact)
-    }
-}
-
-/// How a drift's shift `dx` reaches the density (`physics::shifting`): with `volume` its
-/// velocity over the step `dt` goes to `moved` for the continuity pass (zero for an empty
-/// step); otherwise the density `rho` takes the shift's Taylor correction `drho`.
-#[inline(always)]
-fn shift_density<T: Real, const D: usize>(
-    volume: bool,
-    dx: Vector<T, D>,
-    drho: T,
-    dt: T,
-    rho: &mut T,
-    moved: &mut Vector<T, D>,
-) {
-    if !volume {
-        *rho += drho;
-    } else if dt > T::zero() {
-        *moved = dx / dt;
-    } else {
-        *moved = Vector::zeros();
     }
 }
