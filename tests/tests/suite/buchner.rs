@@ -38,11 +38,11 @@
 //! The rows marked "volume form" ran with `set shifting_density volume` added to the scenario
 //! (the shift's density follows the room it gives, `physics::shifting`; the scenario keeps
 //! the default Taylor form). With it P1 at 0.12 m meets both targets at 0.01 m in both
-//! precisions (the f64 first peak 0.81x, where the default gives 0.75x), P2's mean comes down
-//! from +20% to +14% at 0.01 m and to +10% at 0.02 m, and at 0.16 m nothing changes. Its
-//! cost is noise: at 0.02 m the largest jump between two samples at 0.12 m is 0.18 rho g H
-//! in f64 (0.07 with the default), near the default suite's 0.2 bound, and the gauges then
-//! miss 12.8% of the right wall's impulse (8.6% with the default;
+//! precisions (the f64 first peak 0.81x, where the default gives 0.75x), P2's mean comes
+//! down from +20% to +14% at 0.01 m and from +24% to +10% at 0.02 m, and at 0.16 m nothing
+//! changes. Its cost is noise: at 0.02 m the largest jump between two samples at 0.12 m is
+//! 0.18 rho g H in f64 (0.07 with the default), near the default suite's 0.2 bound, and the
+//! gauges then miss 12.8% of the right wall's impulse (8.6% with the default;
 //! `buchner_gauges_balance_the_fluid_momentum_*`).
 //!
 //! At 0.005 m (H/120, 32,208 particles, run to the scenario's T* = 7.3) f64 and f32, whose
