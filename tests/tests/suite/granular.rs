@@ -54,7 +54,7 @@
 //! Column: see `column_runout`.
 
 use slidewave_cases::BinghamIncline;
-use slidewave_core::scene::MuI;
+use slidewave_core::scene::{MuI, Scene};
 use slidewave_core::{Real, build};
 use slidewave_tests::{advance, track_periodic_x};
 
@@ -97,12 +97,7 @@ fn run<T: Real>(slope_deg: f64, thickness: f64) -> Outcome {
 }
 
 /// `run` on the incline `c` with the layer `thickness` thick in `scene`, to `until` (s).
-fn run_scene<T: Real>(
-    c: &BinghamIncline,
-    scene: &slidewave_core::scene::Scene,
-    thickness: f64,
-    until: f64,
-) -> Outcome {
+fn run_scene<T: Real>(c: &BinghamIncline, scene: &Scene, thickness: f64, until: f64) -> Outcome {
     let slope_deg = c.slope_deg;
     let mut sim = build::<T, 2>(scene).expect("builds");
     assert!(sim.plan.implicit_viscosity && sim.plan.bingham);
@@ -221,16 +216,33 @@ fn flows_above_the_friction_angle<T: Real>() {
         * h
         * h
         / (2.0 * c.eta);
-    let e = (o.surface_speed - exact) / exact;
+    assert_speed("", o.surface_speed, exact);
+}
+
+/// Prints the surface `speed` (m/s) against the `exact` one, after `label`, and asserts it
+/// within 10% (the bound of the Bingham layer in `arrest.rs`).
+fn assert_speed(label: &str, speed: f64, exact: f64) {
+    let e = (speed - exact) / exact;
     eprintln!(
-        "  surface speed against the exact {exact:.4} m/s: {:+.2}%",
+        "  {label}surface speed against the exact {exact:.4} m/s: {:+.2}%",
         100.0 * e
     );
     assert!(
         e.abs() <= 0.10,
-        "surface speed {:.4} against {exact:.4} m/s",
-        o.surface_speed
+        "surface speed {speed:.4} against {exact:.4} m/s"
     );
+}
+
+/// `scene` with the mu(I) rate dependence `law` on its soil's friction (material 1).
+fn with_mu_i(mut scene: Scene, law: MuI) -> Scene {
+    if let Some(f) = scene.fluids[1]
+        .bingham
+        .as_mut()
+        .and_then(|b| b.friction.as_mut())
+    {
+        f.mu_i = Some(law);
+    }
+    scene
 }
 
 /// The mu(I) law of the rate-dependence test: the static angle `PHI_DEG`, the defaults
@@ -291,27 +303,12 @@ fn steady_surface_speed(c: &BinghamIncline, h: f64, phi_deg: f64, law: Option<Mu
 fn flows_at_the_mu_i_speed<T: Real>() {
     let c = case(40.0);
     let h = 20.0 * c.dp;
-    let mut scene = c.granular_scene(h, 2.0, PHI_DEG);
-    if let Some(f) = scene.fluids[1]
-        .bingham
-        .as_mut()
-        .and_then(|b| b.friction.as_mut())
-    {
-        f.mu_i = Some(mu_i());
-    }
+    let scene = with_mu_i(c.granular_scene(h, 2.0, PHI_DEG), mu_i());
     let o = run_scene::<T>(&c, &scene, h, 2.0);
     let exact = steady_surface_speed(&c, h, PHI_DEG, Some(mu_i()));
     let without = steady_surface_speed(&c, h, PHI_DEG, None);
-    let e = (o.surface_speed - exact) / exact;
-    eprintln!(
-        "  mu(I): surface speed against the exact {exact:.4} m/s ({without:.4} m/s without the rate dependence): {:+.2}%",
-        100.0 * e
-    );
-    assert!(
-        e.abs() <= 0.10,
-        "surface speed {:.4} against {exact:.4} m/s",
-        o.surface_speed
-    );
+    eprintln!("  mu(I): the exact speed without the rate dependence is {without:.4} m/s");
+    assert_speed("mu(I): ", o.surface_speed, exact);
     assert!(
         without - o.surface_speed >= 0.5 * (without - exact),
         "surface speed {:.4}: mu(I) slows the layer too little (exact {exact:.4}, without it {without:.4} m/s)",
@@ -322,8 +319,9 @@ fn flows_at_the_mu_i_speed<T: Real>() {
 /// A layer where friction alone sets the speed: 25 degrees, the glass beads' mu_s =
 /// tan(20.9 deg) and mu_2 = tan(32.76 deg), I_0 = 0.279, grains of 2 cm, eta = 0.1 Pa s, to
 /// 6 s, with particle shifting on (the scene's default, for the water's free surface) in its
-/// volume form (`scene::ShiftDensity::Volume`). The exact steady profile is Bagnold's, at I = I_0 (tan(theta) - mu_s) / (mu_2 - tan(theta)) =
-/// 0.133 at every depth, and 1% of error in the friction moves its speed by 8%. Bounds: the
+/// volume form (`scene::ShiftDensity::Volume`). The exact steady profile is Bagnold's, at
+/// I = I_0 (tan(theta) - mu_s) / (mu_2 - tan(theta)) = 0.133 at every depth, and 1% of error
+/// in the friction moves its speed by 8%. Bounds: the
 /// surface speed within 10%, as for the other layers, and the grain load of the lower half
 /// of the layer within 3% (see the module doc: the shift's default Taylor form lets it grow
 /// to +6.6% by 6 s here, and the speed falls to -36.7%; without shifting it stays within
@@ -340,27 +338,11 @@ fn flows_at_bagnold_speed<T: Real>() {
         limit_angle_deg: 32.76,
         i0: 0.279,
     };
-    let mut scene = c.granular_scene(h, 6.0, BEADS_DEG);
+    let mut scene = with_mu_i(c.granular_scene(h, 6.0, BEADS_DEG), law);
     scene.numerics.shifting_density = slidewave_core::scene::ShiftDensity::Volume;
-    if let Some(f) = scene.fluids[1]
-        .bingham
-        .as_mut()
-        .and_then(|b| b.friction.as_mut())
-    {
-        f.mu_i = Some(law);
-    }
     let o = run_scene::<T>(&c, &scene, h, 6.0);
     let exact = steady_surface_speed(&c, h, BEADS_DEG, Some(law));
-    let e = (o.surface_speed - exact) / exact;
-    eprintln!(
-        "  Bagnold layer: surface speed against the exact {exact:.4} m/s: {:+.2}%",
-        100.0 * e
-    );
-    assert!(
-        e.abs() <= 0.10,
-        "surface speed {:.4} against {exact:.4} m/s",
-        o.surface_speed
-    );
+    assert_speed("Bagnold layer: ", o.surface_speed, exact);
     assert!(
         o.load_error.abs() <= 0.03,
         "grain load of the lower half {:+.2}%",
