@@ -2,6 +2,7 @@
 //! VTK snapshots and their `.pvd` collections, gauges.csv, profiles.csv, excluded.csv and
 //! `run.json` (each written by its own module under `io`), and progress through a callback.
 
+use crate::bodies::LoadRecord;
 use crate::checkpoint::{self, RunPosition};
 use crate::health::HealthError;
 use crate::io::atomic::write_string_atomic;
@@ -439,6 +440,10 @@ fn run_in_pool<T: Real, const D: usize>(
             && sim.time + 1e-12 >= plan.next_gauge
         {
             g.sample(sim).map_err(output_error(path, sim.time))?;
+            // Each row's force is the mean since the row before.
+            for b in &mut sim.bodies {
+                b.loads = LoadRecord::default();
+            }
             plan.next_gauge = if plan.gauge_every > 0.0 {
                 ((sim.time + 1e-12) / plan.gauge_every)
                     .floor()

@@ -488,8 +488,9 @@ pub enum Gauge {
     Surface(Vec<f64>),
     /// Pressure (Pa) at a point (Shepard-interpolated from the fluid).
     Pressure(Vec<f64>),
-    /// A rigid body's centre of mass (m), its velocity (m/s) and its displacement along its
-    /// path (m), by index into [`Scene::bodies`].
+    /// A rigid body's centre of mass (m), its velocity (m/s), its displacement along its
+    /// path (m) and the fluid's mean force and torque on it since the previous sample
+    /// ([`crate::bodies::LoadRecord`]), by index into [`Scene::bodies`].
     Track(usize),
     /// The surge front along x (m): the largest x of any fluid particle plus half a spacing
     /// (its extent), so that a column of width a starts with its front at a (Martin & Moyce

@@ -623,6 +623,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             }
             clock = self.phase_times.lap(Phase::Viscosity, clock);
         }
+        for b in &mut self.bodies {
+            b.record_load(dt_f);
+        }
         self.time += dt_f;
         self.steps += 1;
         self.dt_stats.record(dt_f, limit);

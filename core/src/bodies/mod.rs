@@ -70,6 +70,9 @@ pub struct Body {
     pub force: Vector3<f64>,
     /// Torque of the fluid about the centre of mass (N m).
     pub torque: Vector3<f64>,
+    /// `force` and `torque` integrated over the steps since the last gauge sample, for the
+    /// mean load that gauges.csv reports.
+    pub loads: LoadRecord,
     /// Index of the body's first particle in the wall store.
     pub first: usize,
     /// A 2D body (rotation about the third axis only).
@@ -90,6 +93,46 @@ pub struct Body {
     pub base: Option<WettedBase>,
     /// How it moves.
     motion: Box<dyn Motion>,
+}
+
+/// The fluid's load on a body integrated over time: the impulse sum_n F^n dt_n and the
+/// angular impulse sum_n tau^n dt_n over the steps since the record was last restarted,
+/// with F^n and tau^n the force and torque at the end of step n ([`Body::force`], with the
+/// implicit viscous reaction of the step when there is one) and dt_n its length.
+///
+/// Why a mean and not the force of one step: the SPH force on a body rings from step to
+/// step (the acoustic waves of the weakly compressible fluid and the particles' passage over
+/// the body's lattice), so a force read every gauge interval would alias that ringing. The
+/// mean over the interval keeps what moves the body: for a free body
+/// m (V(t1) - V(t0)) = mean F (t1 - t0) + m g (t1 - t0), to the half step by which the
+/// kick-drift-kick's velocity lags the end-of-step force.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LoadRecord {
+    /// sum F dt (N s; N s/m in 2D).
+    pub impulse: Vector3<f64>,
+    /// sum tau dt (N m s).
+    pub angular_impulse: Vector3<f64>,
+    /// sum dt (s).
+    pub time: f64,
+}
+
+impl LoadRecord {
+    /// Adds one step of length `dt` (s) with the force and torque at its end.
+    pub fn add(&mut self, force: &Vector3<f64>, torque: &Vector3<f64>, dt: f64) {
+        self.impulse += force * dt;
+        self.angular_impulse += torque * dt;
+        self.time += dt;
+    }
+
+    /// The mean force and torque over the record, or `now` (the current force and torque)
+    /// when it holds no time yet (the sample at the start of a run).
+    pub fn mean(&self, now: (Vector3<f64>, Vector3<f64>)) -> (Vector3<f64>, Vector3<f64>) {
+        if self.time > 0.0 {
+            (self.impulse / self.time, self.angular_impulse / self.time)
+        } else {
+            now
+        }
+    }
 }
 
 /// The still water around a sliding body, for the hydrostatic part of its drive and of the
@@ -198,6 +241,7 @@ impl Clone for Body {
             state: self.state.clone(),
             force: self.force,
             torque: self.torque,
+            loads: self.loads.clone(),
             first: self.first,
             planar: self.planar,
             local: self.local.clone(),
@@ -253,6 +297,7 @@ impl Body {
             },
             force: Vector3::zeros(),
             torque: Vector3::zeros(),
+            loads: LoadRecord::default(),
             first,
             planar: domain.min.len() == 2,
             local: sh.particles.iter().map(|x| x - centre).collect(),
@@ -461,6 +506,17 @@ impl Body {
             .take_impulse(&mut self.state, m, (force, torque), dt);
     }
 
+    /// Records the step of length `dt` (s) just ended in [`Body::loads`], with the force and
+    /// torque the step left.
+    pub fn record_load(&mut self, dt: f64) {
+        self.loads.add(&self.force, &self.torque, dt);
+    }
+
+    /// The mean force and torque since the record was last restarted ([`LoadRecord::mean`]).
+    pub fn mean_load(&self) -> (Vector3<f64>, Vector3<f64>) {
+        self.loads.mean((self.force, self.torque))
+    }
+
     /// Half kick: velocities advanced by `half` s with the current accelerations; a
     /// prescribed body takes its law's velocity at `time`.
     pub fn kick(&mut self, half: f64, time: f64) {
@@ -539,6 +595,28 @@ mod tests {
 
     fn big(dim: usize) -> Aabb {
         Aabb::new(&vec![-10.0; dim], &vec![10.0; dim])
+    }
+
+    #[test]
+    fn the_load_record_is_the_dt_weighted_mean() {
+        let mut r = LoadRecord::default();
+        let now = (Vector3::new(9.0, 9.0, 9.0), Vector3::new(1.0, 1.0, 1.0));
+        // Empty: the current load (the sample at a run's start).
+        assert_eq!(r.mean(now), now);
+        r.add(
+            &Vector3::new(1.0, 0.0, -2.0),
+            &Vector3::new(0.0, 0.0, 3.0),
+            0.25,
+        );
+        r.add(
+            &Vector3::new(5.0, 4.0, 2.0),
+            &Vector3::new(0.0, 0.0, -1.0),
+            0.75,
+        );
+        let (f, t) = r.mean(now);
+        assert!((f - Vector3::new(4.0, 3.0, 1.0)).norm() < 1e-12, "{f}");
+        assert!((t - Vector3::new(0.0, 0.0, 0.0)).norm() < 1e-12, "{t}");
+        assert!((r.time - 1.0).abs() < 1e-15);
     }
 
     #[test]

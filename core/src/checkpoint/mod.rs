@@ -2,10 +2,10 @@
 //! continues it and ends bitwise identical to the same run uninterrupted.
 //!
 //! A checkpoint holds the simulation's state (`state`: time, step, the next dt, the dt and
-//! solver statistics, the exclusions, the bodies' states and motions' memory, every fluid
-//! array, the wall arrays that change) and the runner's position ([`RunPosition`]: the next
-//! snapshot, gauge and checkpoint times, the snapshots listed so far, the lengths the CSV
-//! files had, the profiles written). What the builder makes again from the scene is not
+//! solver statistics, the exclusions, the bodies' states, motions' memory and load records
+//! since the last gauge sample, every fluid array, the wall arrays that change) and the
+//! runner's position ([`RunPosition`]: the next snapshot, gauge and checkpoint times, the
+//! snapshots listed so far, the lengths the CSV files had, the profiles written). What the builder makes again from the scene is not
 //! stored; a fingerprint of the scene ([`fingerprint`]) makes sure the scene is the same.
 //!
 //! File layout (all little-endian): the magic `SWCKPT\r\n` (the CR LF shows a file mangled
@@ -28,8 +28,9 @@ use crate::sim::Simulation;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
-/// Version of the file layout; a checkpoint of another format is refused.
-pub const FORMAT: u32 = 2;
+/// Version of the file layout; a checkpoint of another format is refused (3: the bodies'
+/// load records were added).
+pub const FORMAT: u32 = 3;
 
 /// File name of the newest checkpoint in an output folder.
 pub const FILE: &str = "checkpoint.swc";

@@ -129,6 +129,9 @@ pub(super) fn encode<T: Real, const D: usize>(sim: &Simulation<T, D>, e: &mut En
         for v in [&s.omega, &s.acceleration, &s.alpha, &b.force, &b.torque] {
             vec3(e, v);
         }
+        vec3(e, &b.loads.impulse);
+        vec3(e, &b.loads.angular_impulse);
+        e.f64(b.loads.time);
         e.f64(s.displacement);
         e.f64(s.speed);
         e.f64s(&b.motion_memory());
@@ -244,6 +247,9 @@ pub(super) fn decode<T: Real, const D: usize>(
         s.alpha = read_vec3(d)?;
         b.force = read_vec3(d)?;
         b.torque = read_vec3(d)?;
+        b.loads.impulse = read_vec3(d)?;
+        b.loads.angular_impulse = read_vec3(d)?;
+        b.loads.time = d.f64()?;
         s.displacement = d.f64()?;
         s.speed = d.f64()?;
         if !b.recall_motion(&d.f64s()?) {

@@ -1,7 +1,15 @@
-//! gauges.csv: the time, then one column per surface or pressure gauge and seven (2D: five)
-//! per body track (centre, velocity, displacement along its path), one row per sample,
-//! flushed as written so that a crash keeps every row sampled so far. Headers give each
-//! gauge's position as the scenario wrote it and its unit; a dry gauge's field is empty.
+//! gauges.csv: the time, then one column per surface or pressure gauge and thirteen (2D:
+//! eight) per body track ([`track_columns`]: centre, velocity, displacement along its path,
+//! the fluid's force and its torque about the centre of mass), one row per sample, flushed as
+//! written so that a crash keeps every row sampled so far. Headers give each gauge's
+//! position as the scenario wrote it and its unit; a dry gauge's field is empty.
+//!
+//! A track's force and torque are the means over the interval since the previous row,
+//! weighted by each step's dt ([`crate::bodies::LoadRecord`]; the first row, at the start,
+//! has the force of the initial state): the fluid's load alone, with the still water's
+//! exact part where the body takes it (`bodies::StillWater`), without gravity, the bed's
+//! reaction or friction. In 2D they are per metre of span (N/m), and the torque is the one
+//! about the axis normal to the plane (positive from x towards z).
 
 use crate::gauges::{pressure_at, surface_elevation};
 use crate::real::Real;
@@ -23,13 +31,25 @@ fn fmt_point(p: &[f64]) -> String {
         .join(";")
 }
 
-/// The gauges.csv column (0 is time) of the first value of gauge `k`: a track has 2D + 1
-/// columns (centre, velocity, displacement), every other gauge one.
+/// Components of a torque in `dim` dimensions: the three of 3D, the one about the axis
+/// normal to the plane in 2D.
+fn torque_components(dim: usize) -> usize {
+    if dim == 3 { 3 } else { 1 }
+}
+
+/// The columns of one track gauge: centre (dim), velocity (dim), displacement, force (dim)
+/// and torque (3 in 3D, 1 in 2D): 13 in 3D, 8 in 2D.
+pub fn track_columns(dim: usize) -> usize {
+    3 * dim + 1 + torque_components(dim)
+}
+
+/// The gauges.csv column (0 is time) of the first value of gauge `k`: a track has
+/// [`track_columns`] columns, every other gauge one.
 pub fn column_of(gauges: &[Gauge], k: usize, dim: usize) -> usize {
     1 + gauges[..k.min(gauges.len())]
         .iter()
         .map(|g| match g {
-            Gauge::Track(_) => 2 * dim + 1,
+            Gauge::Track(_) => track_columns(dim),
             _ => 1,
         })
         .sum::<usize>()
@@ -86,6 +106,21 @@ impl GaugeWriter {
                         header.push(format!("{name} velocity {v} [m/s]"));
                     }
                     header.push(format!("{name} displacement [m]"));
+                    let (force_unit, torque_unit) = if dim == 3 {
+                        ("N", "N m")
+                    } else {
+                        ("N/m", "N m/m")
+                    };
+                    for a in axes {
+                        header.push(format!("{name} force {a} [{force_unit}]"));
+                    }
+                    if dim == 3 {
+                        for a in axes {
+                            header.push(format!("{name} torque {a} [{torque_unit}]"));
+                        }
+                    } else {
+                        header.push(format!("{name} torque [{torque_unit}]"));
+                    }
                 }
             }
         }
@@ -130,8 +165,21 @@ impl GaugeWriter {
                             row.push(csv_value(body.state.velocity[d]));
                         }
                         row.push(csv_value(body.state.displacement));
+                        let (force, torque) = body.mean_load();
+                        for d in 0..D {
+                            row.push(csv_value(force[d]));
+                        }
+                        if D == 3 {
+                            for d in 0..3 {
+                                row.push(csv_value(torque[d]));
+                            }
+                        } else {
+                            // The third axis of the (x, z, 0) embedding: positive from x
+                            // towards z.
+                            row.push(csv_value(torque[2]));
+                        }
                     }
-                    None => row.extend(std::iter::repeat_n(String::new(), 2 * D + 1)),
+                    None => row.extend(std::iter::repeat_n(String::new(), track_columns(D))),
                 },
             }
         }
@@ -142,6 +190,19 @@ impl GaugeWriter {
 
 #[cfg(test)]
 mod tests {
+    use crate::scene::Gauge;
+
+    #[test]
+    fn a_track_takes_its_kinematics_force_and_torque_columns() {
+        assert_eq!(super::track_columns(2), 8);
+        assert_eq!(super::track_columns(3), 13);
+        let gauges = [Gauge::Front, Gauge::Track(0), Gauge::Surface(vec![1.0])];
+        assert_eq!(super::column_of(&gauges, 0, 2), 1);
+        assert_eq!(super::column_of(&gauges, 1, 2), 2);
+        assert_eq!(super::column_of(&gauges, 2, 2), 10);
+        assert_eq!(super::column_of(&gauges, 2, 3), 15);
+    }
+
     #[test]
     fn gauge_positions_print_without_float_noise() {
         assert_eq!(super::fmt_point(&[1.6 + 0.0075, 0.1 + 0.2]), "1.6075;0.3");

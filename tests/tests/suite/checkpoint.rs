@@ -43,6 +43,9 @@ fn round_trip<T: Real, const D: usize>(scene: &Scene, name: &str) {
         position
     );
     assert_bitwise_equal(&a, &b);
+    // The load record of the steps since the last gauge sample (here all 60) travels too.
+    assert_eq!(a.bodies[0].loads, b.bodies[0].loads);
+    assert!(a.bodies[0].loads.time > 0.0);
     steps(&mut a, 60);
     steps(&mut b, 60);
     assert_bitwise_equal(&a, &b);
