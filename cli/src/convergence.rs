@@ -18,7 +18,7 @@
 //! reference run's spacing (that run is itself in error by about C dp0^p), or dp0 = 0 against
 //! a record.
 
-use crate::compare::series::{Table, compare_series, interpolate};
+use crate::compare::series::{Table, compare_series, interpolate, load_power};
 use crate::plot::chart::{self, Panel, Series};
 use crate::record::Record;
 use serde::Serialize;
@@ -176,9 +176,12 @@ struct Target {
     front: bool,
 }
 
-/// The targets of the finest run's gauges.csv: every gauge column.
+/// The targets of the finest run's gauges.csv: every gauge column but a body's force and
+/// torque. Those ring from row to row with the fluid's sound waves, and in the mean of the
+/// columns' errors that ringing would outweigh the gauges the study is for.
 fn run_targets(reference: &Table) -> Vec<Target> {
     (1..reference.header.len())
+        .filter(|&c| load_power(&reference.header[c]).is_none())
         .map(|c| Target {
             times: reference.column(0),
             values: reference.column(c),

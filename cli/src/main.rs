@@ -328,8 +328,9 @@ enum Command {
         max_field_nrmse: f64,
     },
     /// PNG pictures of a run into DIR/plots: gauges.png (gauges against time), tracks.png
-    /// (rigid bodies' displacement, velocity and path), profiles.png (surface profiles at
-    /// their times) and snapshot_<t>s.png (particles coloured by material or speed).
+    /// (rigid bodies' displacement, velocity, path and the fluid's force), profiles.png
+    /// (surface profiles at their times) and snapshot_<t>s.png (particles coloured by
+    /// material or speed).
     Plot {
         /// The run's output folder.
         dir: PathBuf,

@@ -73,6 +73,10 @@ fn floor_for(header: &str, dp: f64) -> f64 {
         1000.0 * G * dp
     } else if header.ends_with("[m/s]") {
         (G * dp).sqrt()
+    } else if let Some(power) = series::load_power(header) {
+        // A body's force or torque: the weight of one particle of water, times dp for a
+        // torque.
+        1000.0 * G * dp.powi(power)
     } else {
         dp
     }

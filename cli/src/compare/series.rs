@@ -52,6 +52,20 @@ impl Table {
     }
 }
 
+/// For a column of a body's force or torque (gauges.csv's units N, N/m, N m, N m/m), the
+/// power of the spacing in the weight of one particle of water times its lever: 3, 2, 4 and
+/// 3; None for any other column.
+pub fn load_power(header: &str) -> Option<i32> {
+    let unit = header.rsplit_once('[')?.1.trim_end_matches(']');
+    match unit {
+        "N" => Some(3),
+        "N/m" => Some(2),
+        "N m" => Some(4),
+        "N m/m" => Some(3),
+        _ => None,
+    }
+}
+
 /// Linear interpolation of the series (`ts` increasing) at `t`; NaN outside it or next to a
 /// missing value.
 pub fn interpolate(ts: &[f64], ys: &[f64], t: f64) -> f64 {
@@ -192,6 +206,17 @@ pub fn compare_series(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn load_columns_are_told_by_their_unit() {
+        assert_eq!(load_power("block force x [N]"), Some(3));
+        assert_eq!(load_power("block force z [N/m]"), Some(2));
+        assert_eq!(load_power("block torque y [N m]"), Some(4));
+        assert_eq!(load_power("block torque [N m/m]"), Some(3));
+        assert_eq!(load_power("block velocity u [m/s]"), None);
+        assert_eq!(load_power("pressure at (3.99;0.2) m [Pa]"), None);
+        assert_eq!(load_power("time [s]"), None);
+    }
 
     #[test]
     fn identical_series_differ_by_nothing_and_a_delay_is_found() {

@@ -1,7 +1,8 @@
 //! `slidewave plot DIR` (and `run --plot`): PNG pictures of one run, into DIR/plots:
 //! `gauges.png` (each surface, pressure and front gauge against time, with the scene's
 //! laboratory record where it names one), `tracks.png` (each rigid
-//! body's displacement, velocity and path), `profiles.png` (each profile at its times) and
+//! body's displacement, velocity, path and the fluid's force on it), `profiles.png` (each
+//! profile at its times) and
 //! `snapshot_<t>s.png` (the particles at chosen times, coloured by material or speed).
 
 pub mod chart;
@@ -123,7 +124,7 @@ fn gauge_pictures(
         chart::panels(&p, &gauges, 1, (o.width, 260))?;
         written.push(p);
     }
-    // Track columns come in groups: centre (D), velocity (D), displacement.
+    // Track columns come in groups: centre (D), velocity (D), displacement, force (D), torque.
     let mut tracks = Vec::new();
     let mut c = 1;
     while c < t.header.len() {
@@ -166,11 +167,28 @@ fn gauge_pictures(
                 t.column(cx).into_iter().zip(t.column(cz)).collect(),
             )],
         });
-        c += 2 * d + 1;
+        let force = c + 2 * d + 1;
+        let forces = (force..(force + d).min(t.header.len()))
+            .take_while(|&k| t.header[k].starts_with(&format!("{name} force ")))
+            .count();
+        if forces > 0 {
+            tracks.push(Panel {
+                title: format!("{name}: fluid force (mean over each row)"),
+                x: "time [s]".into(),
+                y: unit(&t.header[force]).to_string(),
+                series: (force..force + forces)
+                    .map(|k| Series::line(t.header[k].clone(), series(k)))
+                    .collect(),
+            });
+        }
+        let torques = (force + forces..t.header.len())
+            .take_while(|&k| t.header[k].starts_with(&format!("{name} torque")))
+            .count();
+        c = force + forces + torques;
     }
     if !tracks.is_empty() {
         let p = out.join("tracks.png");
-        chart::panels(&p, &tracks, 3, (o.width, 320))?;
+        chart::panels(&p, &tracks, 2, (o.width, 320))?;
         written.push(p);
     }
     Ok(written)
