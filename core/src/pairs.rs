@@ -38,6 +38,16 @@
 //!   the first-level cache misses rose by half. The stored terms are 16 bytes a pair in
 //!   2D f64, written and read once per step: more than the evaluation they replace costs on
 //!   a core that runs these passes at about five instructions per cycle.
+//!
+//! Nor do the pair loops pay for explicit vector gathers on that CPU. A standalone probe (not
+//! kept) ran the momentum pass's fluid-pair terms (pressure, laminar and artificial
+//! viscosity, x_ab from the positions, F_ab from the list) for 23,000 particles of a 2D
+//! lattice at h = 1.5 dp, 25.5 pairs each in cell order, scalar against AVX-512 with one
+//! particle's pairs 16 (f32) or 8 (f64) to a register and every neighbour field gathered
+//! (`_mm512_mask_i32gather_ps/pd`). Best of 12 rounds of 50 passes each, in three sittings
+//! with this machine's other runs paused: f32 0.95x, 1.10x and 1.22x; f64 0.88x, 0.68x and 0.98x. The
+//! scalar loop took about 4 ns a pair in either precision. So the nine gathers a pair
+//! needs cost about what the packed arithmetic saves, and f32 stays at f64's pace.
 
 use crate::grid::CellGrid;
 use crate::kernel::Kernel;
