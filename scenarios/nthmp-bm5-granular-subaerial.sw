@@ -23,27 +23,31 @@
 # crest. Since the water's density diffusion takes the water's own sound speed, 2.90 /
 # -0.06 cm, Pearson 0.872.
 #
-# Measured at 4 mm (f64, 24 minutes on two cores; over each gauge's first wave, from 0.3 s
-# before the record first departs from still water by 5% of its range to its first
-# up-crossing after the first trough; crest / trough in cm, the record's in brackets):
-#   WG1 2.99 / -0.96 (1.73 / -1.32), Pearson 0.91;  WG2 2.48 / -1.22 (1.42 / -1.20), 0.96;
-#   WG3 2.12 / -1.25 (1.23 / -1.04), 0.95;          WG4 1.94 / -0.80 (1.14 / -0.85), 0.94;
-# the simulated wave leads by 0.03-0.05 s. The crests are 70-75% too high: the benchmark's
-# targets (crest and trough within 20%) are not met. The crest falls with the friction angle:
+# Measured at 4 mm (f64, 15 minutes alone on two cores, since the water's density diffusion
+# takes its own sound speed; over each gauge's first wave, from 0.3 s before the record
+# first departs from still water by 5% of its range to its first up-crossing after the
+# first trough, or to the run's end at 2 s for WG4; crest / trough in cm, the record's in
+# brackets):
+#   WG1 3.15 / -0.93 (1.73 / -1.32), Pearson 0.92;  WG2 2.66 / -1.24 (1.42 / -1.20), 0.95;
+#   WG3 2.28 / -1.25 (1.23 / -1.04), 0.95;          WG4 2.07 / -0.79 (1.14 / -0.85), 0.93;
+# the simulated wave leads by 0.04-0.06 s. The crests are 82-87% too high (before that
+# change 70-75%: WG1 2.99 / -0.96): the benchmark's targets (crest and trough within 20%)
+# are not met. The crest falls with the friction angle:
 # at 1 cm, 20.9 / 24 / 30 deg give WG1 crests of 2.33 / 2.16 / 1.70 cm (the record 1.73),
 # each with the trough a third to a half of the record's (at 1 cm the water fills to 0.15 m,
 # and the figures are taken against that level). 30 deg is not a measured value for these
 # beads; the laboratory's rough slope holds the mass back more than bead-on-bead friction
 # does, and this scenario models no basal friction of its own. The beads' deposit reaches
-# x = 0.62 m at 2 s (the slope's toe is at 0.448 m). The rate dependence of mu(I) adds
+# x = 0.659 m at 2 s at 4 mm (the slope's toe is at 0.448 m). The rate dependence of mu(I) adds
 # little: with `grain_diameter 1.5 mm grain_density 2500 kg/m3` in the beads' material the
 # coarse test's WG1 reads 2.77 / +0.06 cm (2.92 / -0.04 cm without).
 scenario "nthmp-bm5-granular-subaerial"
 dimension 2
 spacing 4 mm                    # the front face 27 spacings, about 380 bead particles; 4 mm
                                 # fills the water to 0.148 m exactly (the lattice)
-duration 2.0 s                  # the first wave at WG4 ends at about 1.6 s; the end wall's
-                                # reflection reaches WG4 after 2 s
+duration 2.0 s                  # WG4's first trough comes at 1.90 s in the record (back to
+                                # still water at 2.11 s); the end wall's reflection reaches
+                                # WG4 after 2 s
 
 let depth  = 0.148 m            # H
 let face   = 0.11 m             # L, the gate's height above the water line

@@ -85,8 +85,8 @@ pub fn record(scene: &Scene, file: &str) -> Option<Record> {
 
 /// First-wave window of a recorded gauge (s, on the simulation's clock): from 0.3 s before
 /// its first departure from still water by 5% of its range to its first up-crossing of still
-/// water after the first trough.
-pub fn first_wave(t: &[f64], eta: &[f64]) -> (f64, f64) {
+/// water after the first trough; and the time of that trough.
+pub fn first_wave(t: &[f64], eta: &[f64]) -> (f64, f64, f64) {
     let max = eta.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let min = eta.iter().copied().fold(f64::INFINITY, f64::min);
     let start = eta
@@ -100,11 +100,13 @@ pub fn first_wave(t: &[f64], eta: &[f64]) -> (f64, f64) {
     let end = (trough..eta.len())
         .find(|&k| eta[k] >= 0.0)
         .unwrap_or(eta.len() - 1);
-    (t[start] - 0.3, t[end])
+    (t[start] - 0.3, t[end], t[trough])
 }
 
-/// Compares every gauge whose first wave ends within the run, over that wave; prints a line
-/// per gauge.
+/// Compares every gauge whose first trough lies within the run, over its first wave, cut at
+/// the run's end where the wave's last rise back to still water comes later (benchmark 5's
+/// WG4: trough at 1.90 s, back at still water at 2.11 s, a run of 2 s, after which the end
+/// wall's reflection reaches it); prints a line per gauge.
 pub fn compare(
     label: &str,
     s: &Series,
@@ -114,7 +116,8 @@ pub fn compare(
     let end = s.t.last().copied().unwrap_or(0.0);
     (0..s.eta.len())
         .map(|g| (g, first_wave(tm, &em[g])))
-        .filter(|(_, (_, b))| *b <= end)
+        .filter(|(_, (_, _, trough))| *trough <= end)
+        .map(|(g, (a, b, _))| (g, (a, b.min(end))))
         .map(|(g, (a, b))| {
             let idx: Vec<usize> = (0..tm.len()).filter(|&k| tm[k] >= a && tm[k] <= b).collect();
             let t: Vec<f64> = idx.iter().map(|&k| tm[k]).collect();

@@ -127,7 +127,7 @@ fn full(scene: &Scene, file: &str, level: f64, label: &str, targets: bool) {
 
 /// The benchmark's targets, case 1 at the scenario's spacing (4 mm).
 #[test]
-#[ignore = "long: case 1 at 4 mm to 2 s (about 25 minutes on two cores); the targets are not met: the crests are 70-75% too high (WG1 2.99 cm against 1.73), the troughs within 20% at WG2-WG4 and 27% shallow at WG1, Pearson 0.91-0.96"]
+#[ignore = "long: case 1 at 4 mm to 2 s (about 15 minutes alone on two cores); the targets are not met: the crests are 82-87% too high (WG1 3.15 cm against 1.73), the troughs 30% shallow at WG1, within 7% at WG2 and WG4 and 20.2% deep at WG3, Pearson 0.92-0.95"]
 fn bm5_case_1_meets_the_benchmark_targets() {
     let scene = load_scenario(SCENARIO, None);
     full(&scene, RECORD_1, 0.148, "case 1 f64 4 mm", true);
