@@ -24,10 +24,12 @@
 //! reasons give the gaps measured with the slide's keel.
 //! Each comparison also prints the simulated series' lead on the record (negative: it lags)
 //! and the Pearson and NRMSE with that lead taken out (`compare_wave`). With every wall's
-//! backstop at 0.75 dp (the builds before the shell's own range; the 2 s law runs are not
-//! yet measured with it) the d120 law runs lag by 0.06 to 0.13 s, the d189 law run by 0.07
-//! to 0.14 s and the d120 free run by 0.07 to 0.11 s at 0.03 m (0.008 to 0.066 s with the
-//! shell's at 0.5 dp) and by 0.00 to 0.04 s at 0.02 m, where its slide runs ahead of the
+//! backstop at 0.75 dp (the builds before the shell's own range) the d120 law runs lag by
+//! 0.06 to 0.13 s, the d189 law run by 0.07 to 0.14 s and the d120 free run by 0.07 to
+//! 0.11 s at 0.03 m. With the shell's at 0.5 dp, at 0.03 m, the d120 law run lags by 0.054
+//! to 0.092 s (`D120_COARSE`'s doc; the same to the digit at the build of 8b5e662, 854 s
+//! alone on two cores), the d189 law run by 0.056 to 0.114 s, and the d120 free run by
+//! 0.008 to 0.066 s, and by 0.00 to 0.04 s at 0.02 m, where its slide runs ahead of the
 //! laboratory's early on (`d120_free_fine_f64`). The d189 free run at 0.02 m, with the exact
 //! still-water drive, lags by 0.04 to 0.05 s at gauges 1 and 2 and by 0.10 to 0.11 s at
 //! gauges 3 and 4, as the law run does there (`d189_free_fine_f64`).
