@@ -129,7 +129,10 @@ fn lock_exchange_fronts_match_the_energy_conserving_speed() {
 /// its own sound speed: 0.442 / 0.396, 0.440 / 0.390 in f32, against 0.326 / 0.417). The
 /// light current, under the lid where the pressure is low, is not helped (a little slowed):
 /// what holds it back is something else. (Before the lid kept its pressure term: 0.433 /
-/// 0.347.) The guards are set below the measured figures.
+/// 0.347.) The guards are set below the measured figures. At 5 mm (a probe, f64, 163 s on
+/// two cores) the cap gives 0.493 (heavy) and 0.421 (light) against 0.388 / 0.422 without
+/// (`lock_exchange_fronts_match_the_energy_conserving_speed`): the heavy front within 2% of
+/// Benjamin's 0.5, the light one where it was.
 fn capped<T: Real>() {
     let (h, l) = froude::<T>(0.01, "set own_pressure_cap 3\n");
     assert!(h >= 0.41 && l >= 0.36, "Froude numbers {h:.3}, {l:.3}");
