@@ -911,14 +911,15 @@ fn a_reference_record_maps_columns_to_gauges() {
     assert_eq!((r.time_column, r.time_scale, r.time_shift), (1, 1e-3, 0.1));
     assert_eq!(r.window, [None, Some(0.15)]);
     assert_eq!((r.value_scale, r.value_shift), (0.01, 0.0));
-    // The track (2D: five columns after time) comes first, so the surface gauge is gauge 1,
-    // column 6, and the front gauge 3, column 8.
+    // The track (2D: eight columns after time: centre, velocity, displacement, force and
+    // torque) comes first, so the surface gauge is gauge 1, column 9, and the front gauge 3,
+    // column 11.
     let mapped: Vec<(usize, usize, usize)> = r
         .gauges
         .iter()
         .map(|c| (c.gauge, c.csv, c.record))
         .collect();
-    assert_eq!(mapped, vec![(1, 6, 3), (3, 8, 2)]);
+    assert_eq!(mapped, vec![(1, 9, 3), (3, 11, 2)]);
     assert!(s.notes[0].contains("2 rows, for 2 gauges"), "{:?}", s.notes);
 
     // Not found: compiled all the same, with a note of where it was looked for.
