@@ -38,8 +38,8 @@
 # and the figures are taken against that level). 30 deg is not a measured value for these
 # beads; the laboratory's rough slope holds the mass back more than bead-on-bead friction
 # does, and this scenario models no basal friction of its own. The beads' deposit reaches
-# x = 0.659 m at 2 s at 4 mm (the slope's toe is at 0.448 m). The rate dependence of mu(I) adds
-# little: with `grain_diameter 1.5 mm grain_density 2500 kg/m3` in the beads' material the
+# x = 0.659 m at 2 s at 4 mm (the slope's toe is at 0.448 m). The rate dependence of mu(I)
+# adds little: with `grain_diameter 1.5 mm grain_density 2500 kg/m3` in the beads' material the
 # coarse test's WG1 reads 2.77 / +0.06 cm (2.92 / -0.04 cm without).
 scenario "nthmp-bm5-granular-subaerial"
 dimension 2

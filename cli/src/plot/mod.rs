@@ -1,9 +1,8 @@
 //! `slidewave plot DIR` (and `run --plot`): PNG pictures of one run, into DIR/plots:
 //! `gauges.png` (each surface, pressure and front gauge against time, with the scene's
-//! laboratory record where it names one), `tracks.png` (each rigid
-//! body's displacement, velocity, path and the fluid's force on it), `profiles.png` (each
-//! profile at its times) and
-//! `snapshot_<t>s.png` (the particles at chosen times, coloured by material or speed).
+//! laboratory record where it names one), `tracks.png` (each rigid body's displacement,
+//! velocity, path and the fluid's force on it), `profiles.png` (each profile at its times)
+//! and `snapshot_<t>s.png` (the particles at chosen times, coloured by material or speed).
 
 pub mod chart;
 
