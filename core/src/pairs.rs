@@ -45,9 +45,60 @@
 //! lattice at h = 1.5 dp, 25.5 pairs each in cell order, scalar against AVX-512 with one
 //! particle's pairs 16 (f32) or 8 (f64) to a register and every neighbour field gathered
 //! (`_mm512_mask_i32gather_ps/pd`). Best of 12 rounds of 50 passes each, in three sittings
-//! with this machine's other runs paused: f32 0.95x, 1.10x and 1.22x; f64 0.88x, 0.68x and 0.98x. The
-//! scalar loop took about 4 ns a pair in either precision. So the nine gathers a pair
-//! needs cost about what the packed arithmetic saves, and f32 stays at f64's pace.
+//! with this machine's other runs paused: f32 0.95x, 1.10x and 1.22x; f64 0.88x, 0.68x and
+//! 0.98x. The scalar loop took about 4 ns a pair in either precision. So the nine gathers a
+//! pair needs cost about what the packed arithmetic saves, and f32 stays at f64's pace.
+//!
+//! A walk by cell does pay there, and it is the lead for f32 at 1.5 times f64. With the
+//! particles sorted in the grid's order, each row of five half-support cells along x is one
+//! contiguous range of indices, so a pass can read the candidates' fields with plain vector
+//! loads and no list. Every candidate of the row is evaluated, with the kernel in the loop.
+//! The kernel's clamp makes F zero beyond the support, and a lane past the row's end gets
+//! F = 0 too, so nothing branches and nothing is compacted. A second standalone probe (not
+//! kept) ran the same momentum terms for the same 23,000 particles. Per particle it walks
+//! 54.8 candidates for 25.5 pairs (five rows of cells of h; 78.6 candidates with three rows
+//! of cells of 2h). It keeps one partial sum per lane and adds the lanes at the end, so the
+//! order of the sums still depends only on the positions. The loop is plain Rust, compiled
+//! inside a `#[target_feature]` function: LLVM vectorises it there without intrinsics.
+//! Against the list's scalar loop, with F read from the list (so the list's build is not
+//! counted), in six sittings (one outlier of the list's timing left out):
+//! - 2D f32: AVX-512, 16 lanes, 2.2-2.8x, and 2.1-2.4x with positions and velocities as
+//!   plain [T; 2] pairs; AVX2, 8 lanes, 1.1-1.7x;
+//! - 2D f64: AVX-512, 8 lanes, 1.1-1.7x, and 0.9-1.5x with [T; 2] pairs; AVX2 0.24-0.34x
+//!   and the baseline x86-64 build (SSE2) 0.25-0.5x, so f64 needs AVX-512;
+//! - 3D (23,040 particles, 94.6 pairs each, without the project's row trimming), AVX-512:
+//!   f32 1.3-2.7x the f32 list, whose own timing in that probe (not in the project's
+//!   `bench`) was slower than f64's; f64 0.7-1.0x.
+//!
+//! The continuity pass's terms as the dam break runs them (the density rate, delta-SPH, the
+//! shift's concentration and density-gradient sums and its surface flag), 2D, with [T; 2]
+//! pairs, in three sittings: f32 AVX-512 1.9-2.1x, AVX2 1.3-1.4x; f64 AVX-512 0.9-1.2x,
+//! AVX2 0.7x. The lanes must be plain named arrays there: a first form that summed each
+//! lane's terms through a small array did not vectorise (f64 0.1x).
+//!
+//! The gain survives the project's own types if the neighbours' positions and velocities
+//! are read per axis. A third probe wrote the momentum loop with `WendlandC2::f`, the `pair`
+//! functions and `Vector<T, D>` values built per lane, over 16 (f32) or 8 (f64) lanes, each
+//! window of the row taken as fixed-size arrays, the last window of a row shifted back to
+//! end at the row's end with the lanes already done masked by a comparison of floats. With
+//! the positions and velocities read as the project's `Vector<T, D>` arrays, LLVM used
+//! 256-bit vectors for f32, and the loop ran at 1.2-1.4x (f32) and 1.3-1.6x (f64); with
+//! every lane's field read by index, at 0.2x. With per-axis copies of the positions and
+//! velocities, it ran at 2.1-2.2x (f32) and 1.5-1.8x (f64), in three sittings.
+//!
+//! Where the 2D step's time goes today (`slidewave bench --spacings 0.01 --threads 1
+//! --until 0.05`, f32 / f64): the lists' gather and refresh 27 / 30%, continuity 35 / 33%,
+//! momentum 30 / 28%, walls 2%, the rest 5-7%. A walk by cell drops the refresh. If the
+//! grid and the reorder keep 5% of the step, f32's step would take about 0.44 of today's
+//! (2.3 times the particle-steps/s) and f64's 0.6 to 0.8 with the walk, or today's with
+//! the list kept, so f32 would run at 1.5 to 2.6 times f64 in 2D on AVX-512, against 1.13
+//! in the same run (2.66e6 / 2.35e6 particle-steps/s counting the walls). It is not built.
+//! It needs: the fluid sorted in the walk's grid order at every gather; that grid's cells
+//! kept between gathers, with the skin in their size so that a row still holds every
+//! neighbour; per-axis copies of the positions and velocities (above); a runtime check of
+//! the CPU's features (`is_x86_feature_detected!`), with the list kept where the walk does
+//! not pay; and every test's figures measured again, since the sums add the same terms in
+//! another order.
 
 use crate::grid::CellGrid;
 use crate::kernel::Kernel;
