@@ -31,6 +31,7 @@ pub mod shapes;
 pub mod sim;
 pub mod skin;
 pub mod timestep;
+pub mod walk;
 
 pub use build::{BuildError, build};
 pub use real::Real;

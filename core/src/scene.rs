@@ -276,6 +276,18 @@ pub enum ShiftDensity {
     Volume,
 }
 
+/// Where the passes read each fluid particle's fluid neighbours (`walk`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum PairLoops {
+    /// From the pair lists (`pairs`; the default).
+    #[default]
+    List,
+    /// The momentum pass walks the rows of cells around each particle, 16 (f32) or 8 (f64)
+    /// neighbours at a time, where the CPU has AVX-512 and the fluid is numbered in the
+    /// grid's order; elsewhere it reads the lists (`walk`).
+    Cells,
+}
+
 /// How the pressure term and the density are stabilised.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum PressureScheme {
@@ -356,6 +368,9 @@ pub struct Numerics {
     pub neighbour_skin: f64,
     /// Largest number of particles the build accepts (default 20 million).
     pub max_particles: u64,
+    /// Where the passes read the fluid's neighbours (default the pair lists).
+    #[serde(default)]
+    pub pair_loops: PairLoops,
 }
 
 /// Default of [`Numerics::max_excluded`]: 5% of the fluid mass. Splashes over a wall's top
@@ -408,6 +423,7 @@ impl Default for Numerics {
             reorder_every: 25,
             neighbour_skin: DEFAULT_NEIGHBOUR_SKIN,
             max_particles: 20_000_000,
+            pair_loops: PairLoops::List,
         }
     }
 }

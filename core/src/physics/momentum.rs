@@ -2,8 +2,10 @@
 //! dummy-wall pressure, wall viscosity (no-slip) and the wall repulsion over contact pairs.
 
 use super::pair::{ContactTerms, WallPair};
-use super::{Contact, Inner, MIN_CHUNK, pair};
+use super::{Contact, FluidView, Inner, MIN_CHUNK, pair};
+use crate::kernel::Kernel;
 use crate::real::{Real, Vector};
+use crate::walk::{self, Axes, Row};
 use rayon::prelude::*;
 
 /// Constants of the momentum pass.
@@ -107,9 +109,47 @@ pub fn run<T: Real, const D: usize, const LAMINAR: u8, const SCHEME: u8, const D
     contact: Contact<'_, T, D>,
     out: &mut [Vector<T, D>],
 ) {
-    let (fluid, walls) = (inner.fluid, contact.walls);
+    let fluid = inner.fluid;
     debug_assert_eq!(inner.pairs.len(), fluid.pos.len());
-    let mu_sum = mu_sum::<T, LAMINAR>;
+    let terms = contact_terms::<T, D, LAMINAR, SCHEME, DUMMY>(c);
+    out.par_iter_mut()
+        .enumerate()
+        .with_min_len(MIN_CHUNK)
+        .for_each(|(a, out)| {
+            let own = Own::of(&fluid, a);
+            let mut acc = c.gravity - c.pressure_gradient * own.inv_rho;
+            for p in inner.pairs.of(a, fluid.pos[a], fluid.pos) {
+                let b = Listed {
+                    fluid: &fluid,
+                    b: p.b(),
+                };
+                fluid_pair::<T, D, LAMINAR, SCHEME>(&mut acc, c, &own, &b, p.r, p.f);
+            }
+            add_contact::<T, D, SCHEME>(&mut acc, c, &terms, &own, fluid.pos[a], a, contact);
+            if SCHEME != RIEMANN && c.own_cap > T::zero() {
+                acc += own_pressure_correction::<T, D, DUMMY>(
+                    c,
+                    inner,
+                    contact,
+                    a,
+                    own.p,
+                    own.inv_rho,
+                );
+            }
+            *out = acc;
+        });
+}
+
+/// The contact terms of static walls, body shells and body keels, in that order.
+fn contact_terms<
+    T: Real,
+    const D: usize,
+    const LAMINAR: u8,
+    const SCHEME: u8,
+    const DUMMY: bool,
+>(
+    c: &MomentumConsts<T, D>,
+) -> [ContactTerms<T>; 3] {
     let static_terms = ContactTerms {
         dummy: DUMMY,
         laminar: LAMINAR > 0,
@@ -118,112 +158,402 @@ pub fn run<T: Real, const D: usize, const LAMINAR: u8, const SCHEME: u8, const D
         r0: c.r0,
         riemann_c0: (SCHEME == RIEMANN).then_some(c.c0),
     };
-    let body_terms = ContactTerms {
-        r0: c.r0_body,
-        ..static_terms
-    };
-    let keel_terms = ContactTerms {
-        r0: c.r0_keel,
-        ..static_terms
-    };
-    out.par_iter_mut()
+    [
+        static_terms,
+        ContactTerms {
+            r0: c.r0_body,
+            ..static_terms
+        },
+        ContactTerms {
+            r0: c.r0_keel,
+            ..static_terms
+        },
+    ]
+}
+
+/// Adds fluid particle a's wall terms (`pair::wall_contact`) over its contact pairs.
+#[inline(always)]
+fn add_contact<T: Real, const D: usize, const SCHEME: u8>(
+    acc: &mut Vector<T, D>,
+    c: &MomentumConsts<T, D>,
+    [static_terms, body_terms, keel_terms]: &[ContactTerms<T>; 3],
+    own: &Own<T, D>,
+    x_a: Vector<T, D>,
+    a: usize,
+    contact: Contact<'_, T, D>,
+) {
+    let walls = contact.walls;
+    let (va, rho_a, inv_rho_a, p_a, mu_a) = (own.v, own.rho, own.inv_rho, own.p, own.mu);
+    for p in contact.pairs.of(a, x_a, walls.pos) {
+        let (w, r) = (p.b(), p.r);
+        // No-slip: the wall particle's viscous velocity (its own for repulsive walls).
+        let pair = WallPair {
+            vol_w: walls.vol[w],
+            p_a,
+            p_w: walls.pres[w],
+            inv_rho_a,
+            mu_a,
+            f: p.f,
+            r,
+            r2: p.r2(),
+            v_visc: va - walls.vel_visc[w],
+            rho_a,
+            rho_w: walls.rho[w],
+            // Only the Riemann wall term reads the normal: no loads for the others.
+            approach: if SCHEME == RIEMANN {
+                (walls.vel[w] - va).dot(&walls.normal[w])
+            } else {
+                T::zero()
+            },
+            has_normal: SCHEME == RIEMANN && walls.normal[w].norm_squared() > T::zero(),
+        };
+        let terms = if w < c.first_body {
+            static_terms
+        } else if walls.mass[w] == T::zero() {
+            keel_terms
+        } else {
+            body_terms
+        };
+        pair::wall_contact(acc, terms, &pair);
+    }
+}
+
+/// Where the walk by cell (`walk`) finds the fluid's neighbours.
+#[derive(Clone, Copy)]
+pub struct WalkView<'a, T: Real, const D: usize> {
+    /// Per-axis copies of the current positions and velocities.
+    pub axes: &'a Axes<T>,
+    /// Particle a's rows are rows[row_start[a]..row_start[a + 1]] (`walk::WalkState`).
+    pub row_start: &'a [u32],
+    /// The rows.
+    pub rows: &'a [Row],
+    /// The image shifts the rows index.
+    pub shifts: &'a [Vector<T, D>],
+}
+
+/// [`run`] with the fluid-fluid sums taken by the walk by cell (`walk`) rather than from the
+/// pair list: the same terms (`fluid_pair`), with F_ab from `kernel`, added in the walk's
+/// order. The caller has checked `walk::vector_units()`, that the fluid is numbered in the
+/// order of `walk.grid`, that it holds at least 16 particles, and that the own-pressure cap
+/// is off.
+pub fn run_walk<
+    T: Real,
+    K: Kernel<T>,
+    const D: usize,
+    const LAMINAR: u8,
+    const SCHEME: u8,
+    const DUMMY: bool,
+>(
+    c: &MomentumConsts<T, D>,
+    kernel: &K,
+    inner: Inner<'_, T, D>,
+    contact: Contact<'_, T, D>,
+    walk: WalkView<'_, T, D>,
+    out: &mut [Vector<T, D>],
+) {
+    let terms = contact_terms::<T, D, LAMINAR, SCHEME, DUMMY>(c);
+    let fluid = inner.fluid;
+    assert!(fluid.pos.len() >= 16 && walk.row_start.len() == fluid.pos.len() + 1);
+    assert!(walk::vector_units());
+    let lanes_f32 = std::mem::size_of::<T>() == 4;
+    out.par_chunks_mut(MIN_CHUNK)
         .enumerate()
-        .with_min_len(MIN_CHUNK)
-        .for_each(|(a, out)| {
-            let va = fluid.vel[a];
-            let rho_a = fluid.rho[a];
-            let inv_rho_a = T::one() / rho_a;
-            let p_a = fluid.pres[a];
-            let mu_a = fluid.visc[a];
-            let mat_a = fluid.material[a];
-            let mut acc = c.gravity - c.pressure_gradient * inv_rho_a;
-            for p in inner.pairs.of(a, fluid.pos[a], fluid.pos) {
-                let (b, r, f) = (p.b(), p.r, p.f);
-                let vol_b = fluid.vol[b];
-                let v_ab = va - fluid.vel[b];
-                if SCHEME == RIEMANN {
-                    // Two particles at one point (a splash in f32) have no pair direction.
-                    let dist = p.dist();
-                    let approach = if dist > T::zero() {
-                        -v_ab.dot(&r) / dist
-                    } else {
-                        T::zero()
-                    };
-                    let p_star = pair::riemann_pressure(
-                        p_a,
-                        fluid.pres[b],
-                        rho_a,
-                        fluid.rho[b],
-                        c.c0,
-                        approach,
-                    );
-                    acc += pair::pressure(vol_b, p_star, p_star, inv_rho_a, f, &r);
+        .for_each(|(k, chunk)| {
+            let pass = (c, kernel, &terms, fluid, contact, walk);
+            // SAFETY: the CPU has the units these functions are compiled for (asserted above
+            // through `walk::vector_units`).
+            #[cfg(target_arch = "x86_64")]
+            unsafe {
+                if lanes_f32 {
+                    walk_chunk::<T, K, D, LAMINAR, SCHEME, 16>(k * MIN_CHUNK, chunk, pass);
                 } else {
-                    acc += pair::pressure(vol_b, p_a, fluid.pres[b], inv_rho_a, f, &r);
-                }
-                if LAMINAR > 0 || SCHEME == ARTIFICIAL {
-                    let r2 = p.r2();
-                    let inv_r2e = T::one() / (r2 + c.eps2);
-                    if LAMINAR > 0 {
-                        acc += pair::laminar(
-                            vol_b,
-                            mu_sum(mu_a, fluid.visc[b], fluid.material[b] == mat_a),
-                            inv_rho_a,
-                            f,
-                            r2,
-                            inv_r2e,
-                            &v_ab,
-                        );
-                    }
-                    if SCHEME == ARTIFICIAL {
-                        acc += pair::artificial(
-                            fluid.mass[b],
-                            (rho_a, fluid.rho[b]),
-                            c.alpha_c0_h,
-                            &pair::PairGeometry { r, f },
-                            inv_r2e,
-                            &v_ab,
-                        );
-                    }
+                    walk_chunk::<T, K, D, LAMINAR, SCHEME, 8>(k * MIN_CHUNK, chunk, pass);
                 }
             }
-            for p in contact.pairs.of(a, fluid.pos[a], walls.pos) {
-                let (w, r) = (p.b(), p.r);
-                // No-slip: the wall particle's viscous velocity (its own for repulsive walls).
-                let pair = WallPair {
-                    vol_w: walls.vol[w],
-                    p_a,
-                    p_w: walls.pres[w],
-                    inv_rho_a,
-                    mu_a,
-                    f: p.f,
-                    r,
-                    r2: p.r2(),
-                    v_visc: va - walls.vel_visc[w],
-                    rho_a,
-                    rho_w: walls.rho[w],
-                    // Only the Riemann wall term reads the normal: no loads for the others.
-                    approach: if SCHEME == RIEMANN {
-                        (walls.vel[w] - va).dot(&walls.normal[w])
-                    } else {
-                        T::zero()
-                    },
-                    has_normal: SCHEME == RIEMANN && walls.normal[w].norm_squared() > T::zero(),
-                };
-                let terms = if w < c.first_body {
-                    &static_terms
-                } else if walls.mass[w] == T::zero() {
-                    &keel_terms
-                } else {
-                    &body_terms
-                };
-                pair::wall_contact(&mut acc, terms, &pair);
-            }
-            if SCHEME != RIEMANN && c.own_cap > T::zero() {
-                acc += own_pressure_correction::<T, D, DUMMY>(c, inner, contact, a, p_a, inv_rho_a);
-            }
-            *out = acc;
+            #[cfg(not(target_arch = "x86_64"))]
+            let _ = (k, chunk, pass, lanes_f32);
         });
+}
+
+/// What a chunk of the walk reads.
+type WalkPass<'p, 'a, T, K, const D: usize> = (
+    &'p MomentumConsts<T, D>,
+    &'p K,
+    &'p [ContactTerms<T>; 3],
+    FluidView<'a, T, D>,
+    Contact<'a, T, D>,
+    WalkView<'a, T, D>,
+);
+
+/// The accelerations of the fluid particles first.. into `out`, `L` lanes at a time.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,fma")]
+unsafe fn walk_chunk<
+    T: Real,
+    K: Kernel<T>,
+    const D: usize,
+    const LAMINAR: u8,
+    const SCHEME: u8,
+    const L: usize,
+>(
+    first: usize,
+    out: &mut [Vector<T, D>],
+    (c, kernel, terms, fluid, contact, walk): WalkPass<'_, '_, T, K, D>,
+) {
+    let n = fluid.pos.len();
+    // A copy, so that its constants are locals: read through the reference, a load under
+    // the lanes' mask compiles to a gather.
+    let kernel = *kernel;
+    let lane = walk::lane_numbers::<T, L>();
+    for (k, out) in out.iter_mut().enumerate() {
+        let a = first + k;
+        let own = Own::of(&fluid, a);
+        let x_a = fluid.pos[a];
+        let mut sums = [[T::zero(); L]; D];
+        let rows = &walk.rows[walk.row_start[a] as usize..walk.row_start[a + 1] as usize];
+        for row in rows {
+            // The image of x_a next to this row's particles.
+            let x = x_a - walk.shifts[row.shift as usize];
+            walk::for_each_window::<T, L>(
+                row.first as usize,
+                row.end as usize,
+                n,
+                |start, lo, hi| {
+                    let me = if (start..start + L).contains(&a) {
+                        T::of((a - start) as f64)
+                    } else {
+                        -T::one()
+                    };
+                    let win = Window::<T, D, L>::at(&fluid, walk.axes, start);
+                    for l in 0..L {
+                        let r = Vector::<T, D>::from_fn(|d, _| x[d] - win.pos[d][l]);
+                        let r2 = r.norm_squared();
+                        let f = if lane[l] >= lo && lane[l] < hi && lane[l] != me {
+                            kernel.f(r2.sqrt())
+                        } else {
+                            T::zero()
+                        };
+                        let mut t = Vector::<T, D>::zeros();
+                        fluid_pair::<T, D, LAMINAR, SCHEME>(
+                            &mut t,
+                            c,
+                            &own,
+                            &Lane { win: &win, l },
+                            r,
+                            f,
+                        );
+                        for d in 0..D {
+                            sums[d][l] += t[d];
+                        }
+                    }
+                },
+            );
+        }
+        let mut acc = c.gravity - c.pressure_gradient * own.inv_rho;
+        for d in 0..D {
+            for s in sums[d] {
+                acc[d] += s;
+            }
+        }
+        add_contact::<T, D, SCHEME>(&mut acc, c, terms, &own, x_a, a, contact);
+        *out = acc;
+    }
+}
+
+/// L consecutive fluid particles' fields, from `start`.
+struct Window<'a, T: Real, const D: usize, const L: usize> {
+    pos: [&'a [T; L]; D],
+    vel: [&'a [T; L]; D],
+    rho: &'a [T; L],
+    pres: &'a [T; L],
+    vol: &'a [T; L],
+    visc: &'a [T; L],
+    mass: &'a [T; L],
+    material: &'a [u16; L],
+}
+
+impl<'a, T: Real, const D: usize, const L: usize> Window<'a, T, D, L> {
+    #[inline(always)]
+    fn at(fluid: &FluidView<'a, T, D>, axes: &'a Axes<T>, start: usize) -> Self {
+        Window {
+            pos: std::array::from_fn(|d| walk::window(&axes.pos[d], start)),
+            vel: std::array::from_fn(|d| walk::window(&axes.vel[d], start)),
+            rho: walk::window(fluid.rho, start),
+            pres: walk::window(fluid.pres, start),
+            vol: walk::window(fluid.vol, start),
+            visc: walk::window(fluid.visc, start),
+            mass: walk::window(fluid.mass, start),
+            material: walk::window(fluid.material, start),
+        }
+    }
+}
+
+/// Lane l of a window, as the pair terms read it.
+struct Lane<'w, 'a, T: Real, const D: usize, const L: usize> {
+    win: &'w Window<'a, T, D, L>,
+    l: usize,
+}
+
+impl<T: Real, const D: usize, const L: usize> Neighbour<T, D> for Lane<'_, '_, T, D, L> {
+    #[inline(always)]
+    fn vel(&self) -> Vector<T, D> {
+        Vector::<T, D>::from_fn(|d, _| self.win.vel[d][self.l])
+    }
+    #[inline(always)]
+    fn rho(&self) -> T {
+        self.win.rho[self.l]
+    }
+    #[inline(always)]
+    fn pres(&self) -> T {
+        self.win.pres[self.l]
+    }
+    #[inline(always)]
+    fn vol(&self) -> T {
+        self.win.vol[self.l]
+    }
+    #[inline(always)]
+    fn visc(&self) -> T {
+        self.win.visc[self.l]
+    }
+    #[inline(always)]
+    fn mass(&self) -> T {
+        self.win.mass[self.l]
+    }
+    #[inline(always)]
+    fn material(&self) -> u16 {
+        self.win.material[self.l]
+    }
+}
+
+/// What the fluid-pair terms read of particle a.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Own<T: Real, const D: usize> {
+    v: Vector<T, D>,
+    rho: T,
+    inv_rho: T,
+    p: T,
+    mu: T,
+    material: u16,
+}
+
+impl<T: Real, const D: usize> Own<T, D> {
+    #[inline(always)]
+    pub(crate) fn of(fluid: &FluidView<'_, T, D>, a: usize) -> Self {
+        let rho = fluid.rho[a];
+        Own {
+            v: fluid.vel[a],
+            rho,
+            inv_rho: T::one() / rho,
+            p: fluid.pres[a],
+            mu: fluid.visc[a],
+            material: fluid.material[a],
+        }
+    }
+}
+
+/// What the fluid-pair terms read of neighbour b, read only where a term needs it: from the
+/// fluid's arrays for a listed pair ([`Listed`]), from a window of the walk by cell for a
+/// lane (`walk`).
+pub(crate) trait Neighbour<T: Real, const D: usize> {
+    fn vel(&self) -> Vector<T, D>;
+    fn rho(&self) -> T;
+    fn pres(&self) -> T;
+    fn vol(&self) -> T;
+    fn visc(&self) -> T;
+    fn mass(&self) -> T;
+    fn material(&self) -> u16;
+}
+
+/// Neighbour b of a listed pair.
+pub(crate) struct Listed<'a, 'f, T: Real, const D: usize> {
+    pub(crate) fluid: &'a FluidView<'f, T, D>,
+    pub(crate) b: usize,
+}
+
+impl<T: Real, const D: usize> Neighbour<T, D> for Listed<'_, '_, T, D> {
+    #[inline(always)]
+    fn vel(&self) -> Vector<T, D> {
+        self.fluid.vel[self.b]
+    }
+    #[inline(always)]
+    fn rho(&self) -> T {
+        self.fluid.rho[self.b]
+    }
+    #[inline(always)]
+    fn pres(&self) -> T {
+        self.fluid.pres[self.b]
+    }
+    #[inline(always)]
+    fn vol(&self) -> T {
+        self.fluid.vol[self.b]
+    }
+    #[inline(always)]
+    fn visc(&self) -> T {
+        self.fluid.visc[self.b]
+    }
+    #[inline(always)]
+    fn mass(&self) -> T {
+        self.fluid.mass[self.b]
+    }
+    #[inline(always)]
+    fn material(&self) -> u16 {
+        self.fluid.material[self.b]
+    }
+}
+
+/// Adds the fluid pair a-b's terms to `acc`: the pressure term (or the Riemann one), the
+/// laminar viscosity and the artificial viscosity, as `LAMINAR` and `SCHEME` select (see
+/// [`run`]). `r` = x_a - x_b and `f` = F_ab. Every term is proportional to `f`, so a pair
+/// with `f` = 0 adds zeros.
+#[inline(always)]
+pub(crate) fn fluid_pair<T: Real, const D: usize, const LAMINAR: u8, const SCHEME: u8>(
+    acc: &mut Vector<T, D>,
+    c: &MomentumConsts<T, D>,
+    a: &Own<T, D>,
+    b: &impl Neighbour<T, D>,
+    r: Vector<T, D>,
+    f: T,
+) {
+    let vol_b = b.vol();
+    let v_ab = a.v - b.vel();
+    if SCHEME == RIEMANN {
+        // Two particles at one point (a splash in f32) have no pair direction.
+        let dist = r.norm_squared().sqrt();
+        let approach = if dist > T::zero() {
+            -v_ab.dot(&r) / dist
+        } else {
+            T::zero()
+        };
+        let p_star = pair::riemann_pressure(a.p, b.pres(), a.rho, b.rho(), c.c0, approach);
+        *acc += pair::pressure(vol_b, p_star, p_star, a.inv_rho, f, &r);
+    } else {
+        *acc += pair::pressure(vol_b, a.p, b.pres(), a.inv_rho, f, &r);
+    }
+    if LAMINAR > 0 || SCHEME == ARTIFICIAL {
+        let r2 = r.norm_squared();
+        let inv_r2e = T::one() / (r2 + c.eps2);
+        if LAMINAR > 0 {
+            *acc += pair::laminar(
+                vol_b,
+                mu_sum::<T, LAMINAR>(a.mu, b.visc(), b.material() == a.material),
+                a.inv_rho,
+                f,
+                r2,
+                inv_r2e,
+                &v_ab,
+            );
+        }
+        if SCHEME == ARTIFICIAL {
+            *acc += pair::artificial(
+                b.mass(),
+                (a.rho, b.rho()),
+                c.alpha_c0_h,
+                &pair::PairGeometry { r, f },
+                inv_r2e,
+                &v_ab,
+            );
+        }
+    }
 }
 
 /// The change `own_pressure` makes to particle a's acceleration: the sums above took p_a in
