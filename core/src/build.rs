@@ -385,6 +385,7 @@ pub(crate) fn build_here<T: Real, const D: usize>(
         inner_pairs: PairList::default(),
         contact_pairs: PairList::default(),
         skin: None,
+        walk: Default::default(),
         time: 0.0,
         steps: 0,
         next_dt: (0.0, DtLimit::Cfl),

@@ -5,7 +5,7 @@
 
 use crate::physics::{continuity, momentum};
 use crate::scene::{
-    BodyMotion, PressureScheme, Scene, ShiftDensity, Shifting, ViscousSolver, WallModel,
+    BodyMotion, PairLoops, PressureScheme, Scene, ShiftDensity, Shifting, ViscousSolver, WallModel,
 };
 use serde::Serialize;
 use std::fmt;
@@ -63,6 +63,9 @@ pub struct ModelPlan {
     /// (`bodies::StillWater`: a sliding body under the still water), in the order of `bodies`:
     /// set by the builder (empty before).
     pub body_still_water: Vec<bool>,
+    /// `set pair_loops cells`: the momentum pass walks the rows of cells where it can
+    /// (`walk`).
+    pub walk_cells: bool,
 }
 
 /// A body moved by the fluid and thinner than this many spacings gets a note in the plan: it
@@ -141,6 +144,7 @@ impl ModelPlan {
                 .collect(),
             body_spacings: Vec::new(),
             body_still_water: Vec::new(),
+            walk_cells: scene.numerics.pair_loops == PairLoops::Cells,
         }
     }
 
@@ -337,6 +341,17 @@ impl fmt::Display for ModelPlan {
                 per.join(", ")
             }
         )?;
+        if self.walk_cells {
+            write!(
+                f,
+                "\n  pair loops                              {}",
+                if crate::walk::vector_units() {
+                    "cells: the momentum pass walks the rows of cells (AVX-512)"
+                } else {
+                    "the lists (cells asked for, but this CPU has no AVX-512)"
+                }
+            )?;
+        }
         let thin: Vec<String> = self
             .bodies
             .iter()

@@ -37,6 +37,7 @@ use crate::real::{Real, Vector};
 use crate::resolution::{KernelVisitor, Resolution};
 use crate::skin::Skin;
 use crate::timestep::{DtCandidates, DtLimit, DtStats};
+use crate::walk::{self, WalkState};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 use std::marker::PhantomData;
@@ -123,6 +124,9 @@ pub struct Params<T: Real, const D: usize> {
     pub max_shift: T,
 }
 
+/// The fluid's accelerations two ways (`Simulation::momentum_by_walk_and_list`).
+pub type AccelerationPair<T, const D: usize> = (Vec<Vector<T, D>>, Vec<Vector<T, D>>);
+
 /// A runnable simulation generic over precision `T` and dimension `D`.
 #[derive(Clone, Debug)]
 pub struct Simulation<T: Real, const D: usize> {
@@ -145,6 +149,8 @@ pub struct Simulation<T: Real, const D: usize> {
     /// When the pair lists' Verlet candidates are gathered again (`skin`); None: the grid
     /// walk every step.
     pub(crate) skin: Option<Skin<T, D>>,
+    /// The walk by cell's copies and readiness (`walk`; unused with the lists).
+    pub(crate) walk: WalkState<T, D>,
     /// Simulated time (s).
     pub time: f64,
     /// Steps taken.
@@ -218,11 +224,13 @@ impl<T: Real, const D: usize> Simulation<T, D> {
 
     /// Bytes held by the pair lists (they grow and shrink with the number of pairs; about
     /// 40 bytes a pair in 2D f64, 20 in 2D f32, 48 and 24 in 3D), their Verlet candidates
-    /// (5 bytes each) and the skin's grids and positions.
+    /// (5 bytes each), the skin's grids and positions, and with `set pair_loops cells` the
+    /// walk's rows and per-axis copies (`walk`).
     pub fn pair_list_bytes(&self) -> usize {
         self.inner_pairs.bytes()
             + self.contact_pairs.bytes()
             + self.skin.as_ref().map_or(0, Skin::bytes)
+            + self.walk.bytes()
     }
 
     /// Pressures (Tait) and volumes from densities.
@@ -572,8 +580,18 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             }
         };
         if reorder {
-            self.fluid_grid.rebuild(&self.fluid.pos);
-            let order = self.fluid_grid.order().to_vec();
+            // The walk by cell needs the fluid numbered in the order of the grid that gathers
+            // the candidates, so that each of its rows is a contiguous range (`walk`).
+            let order = match self.skin.as_mut().filter(|_| self.plan.walk_cells) {
+                Some(v) => {
+                    v.fluid_grid.rebuild(&self.fluid.pos);
+                    v.fluid_grid.order().to_vec()
+                }
+                None => {
+                    self.fluid_grid.rebuild(&self.fluid.pos);
+                    self.fluid_grid.order().to_vec()
+                }
+            };
             self.fluid.permute(&order);
             self.forget_candidates();
         }
@@ -769,19 +787,11 @@ impl<T: Real, const D: usize> Simulation<T, D> {
 
     /// The momentum pass: every fluid particle's acceleration.
     fn momentum(&mut self) {
-        let consts = MomentumConsts {
-            gravity: self.params.gravity,
-            pressure_gradient: self.params.pressure_gradient,
-            eps2: T::of(self.params.resolution.eps2()),
-            alpha_c0_h: self.params.alpha_c0_h,
-            own_cap: self.params.own_cap,
-            repulsion: self.params.repulsion,
-            r0: self.params.repulsion_range,
-            r0_body: self.params.body_repulsion_range,
-            r0_keel: self.params.keel_repulsion_range,
-            first_body: self.bodies.first().map_or(self.walls.len(), |b| b.first),
-            c0: self.params.eos.c0,
-        };
+        if self.walks() {
+            self.with_kernel(|s, k| k.momentum_walk(s));
+            return;
+        }
+        let consts = self.momentum_consts();
         let mut acc = std::mem::take(&mut self.fluid.acc);
         let out = &mut acc;
         let (inner, contact) = (self.inner(), self.contact());
@@ -793,6 +803,54 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             p.dummy_walls() => [false, true]
         ](&consts, inner, contact, out));
         self.fluid.acc = acc;
+    }
+
+    /// The fluid's accelerations at the current state by the walk by cell and by the pair
+    /// lists, for a check; the state is left as it was. None where the walk does not run
+    /// (`set pair_loops cells` not given, no AVX-512, or the fluid not yet in the walk's
+    /// order: until the first gather after the build).
+    pub fn momentum_by_walk_and_list(&mut self) -> Option<AccelerationPair<T, D>> {
+        if !self.walks() {
+            return None;
+        }
+        let kept = self.fluid.acc.clone();
+        self.momentum();
+        let walked = self.fluid.acc.clone();
+        self.plan.walk_cells = false;
+        self.momentum();
+        self.plan.walk_cells = true;
+        let listed = std::mem::replace(&mut self.fluid.acc, kept);
+        Some((walked, listed))
+    }
+
+    /// Whether the momentum pass takes the walk by cell (`walk`): asked for, on a CPU with
+    /// the units, the fluid numbered in the skin grid's order, enough particles for a window,
+    /// and no own-pressure cap (whose correction reads the list).
+    fn walks(&self) -> bool {
+        self.plan.walk_cells
+            && self.walk.ready
+            && self.walk.row_start.len() == self.fluid.len() + 1
+            && self.skin.is_some()
+            && self.fluid.len() >= 16
+            && self.params.own_cap == T::zero()
+            && walk::vector_units()
+    }
+
+    /// The momentum pass's constants.
+    fn momentum_consts(&self) -> MomentumConsts<T, D> {
+        MomentumConsts {
+            gravity: self.params.gravity,
+            pressure_gradient: self.params.pressure_gradient,
+            eps2: T::of(self.params.resolution.eps2()),
+            alpha_c0_h: self.params.alpha_c0_h,
+            own_cap: self.params.own_cap,
+            repulsion: self.params.repulsion,
+            r0: self.params.repulsion_range,
+            r0_body: self.params.body_repulsion_range,
+            r0_keel: self.params.keel_repulsion_range,
+            first_body: self.bodies.first().map_or(self.walls.len(), |b| b.first),
+            c0: self.params.eos.c0,
+        }
     }
 
     /// The implicit viscous step over `dt`.
@@ -857,6 +915,7 @@ trait KernelDispatch<T: Real, const D: usize> {
     fn walls(&self, s: &mut Simulation<T, D>);
     fn body_forces(&self, s: &mut Simulation<T, D>, time: f64);
     fn implicit_body_reaction(&self, s: &mut Simulation<T, D>, dt: f64);
+    fn momentum_walk(&self, s: &mut Simulation<T, D>);
 }
 
 struct Dispatch<K>(K);
@@ -875,11 +934,39 @@ where
 }
 
 impl<T: Real, K: Kernel<T>, const D: usize> KernelDispatch<T, D> for Dispatch<K> {
+    /// The momentum pass with the walk by cell (`Simulation::walks` holds).
+    fn momentum_walk(&self, s: &mut Simulation<T, D>) {
+        let consts = s.momentum_consts();
+        let mut axes = std::mem::take(&mut s.walk.axes);
+        axes.fill(&s.fluid.pos, &s.fluid.vel);
+        let mut acc = std::mem::take(&mut s.fluid.acc);
+        let out = &mut acc;
+        let (inner, contact) = (s.inner(), s.contact());
+        let walk = momentum::WalkView {
+            axes: &axes,
+            row_start: &s.walk.row_start,
+            rows: &s.walk.rows,
+            shifts: &s.walk.shifts,
+        };
+        let p = &s.plan;
+        let (laminar, scheme) = (p.momentum_laminar(), p.momentum_scheme());
+        const_dispatch!(momentum::run_walk::<T, K, D>[
+            laminar => [0, 1, 2],
+            scheme => [momentum::PLAIN, momentum::ARTIFICIAL, momentum::RIEMANN],
+            p.dummy_walls() => [false, true]
+        ](&consts, &self.0, inner, contact, walk, out));
+        s.fluid.acc = acc;
+        s.walk.axes = axes;
+    }
+
     /// The pair lists at the current positions; the grids must be sorted at them.
     fn find_pairs(&self, s: &mut Simulation<T, D>) {
         if let Some(mut v) = s.skin.take() {
             if !v.holds(&s.fluid.pos, &s.walls.pos) {
                 v.regather(&s.fluid.pos, &s.walls.pos);
+                if s.plan.walk_cells {
+                    s.walk.gather(&v.fluid_grid, &s.fluid.pos);
+                }
                 s.inner_pairs.gather_two(
                     &mut s.contact_pairs,
                     &s.fluid.pos,

@@ -648,6 +648,28 @@ fn excluded_mass_shifting_and_scheme_settings() {
 }
 
 #[test]
+fn pair_loops_setting() {
+    use slidewave_core::scene::PairLoops;
+    let w = "water level 1 m\n";
+    let loops = |extra: &str| ok(&format!("{BASE}{w}{extra}")).scene.numerics.pair_loops;
+    assert_eq!(loops(""), PairLoops::List);
+    assert_eq!(loops("set pair_loops cells\n"), PairLoops::Cells);
+    assert_eq!(loops("set pair_loops list\n"), PairLoops::List);
+    error_at(
+        &format!("{BASE}{w}set pair_loops volume\n"),
+        7,
+        16,
+        "list or cells",
+    );
+    error_at(
+        &format!("{BASE}{w}set pair_loops grid\n"),
+        7,
+        16,
+        "takes a word",
+    );
+}
+
+#[test]
 fn shifting_density_setting() {
     use slidewave_core::scene::ShiftDensity;
     let w = "water level 1 m\n";

@@ -7,7 +7,8 @@ use crate::error::Result;
 use crate::units::{self, NONE, describe};
 use pest::iterators::Pair;
 use slidewave_core::scene::{
-    Numerics, PressureScheme, ShiftDensity, Shifting, ViscousSolver, WallHeight, WallModel,
+    Numerics, PairLoops, PressureScheme, ShiftDensity, Shifting, ViscousSolver, WallHeight,
+    WallModel,
 };
 use std::ops::Range;
 
@@ -76,6 +77,19 @@ pub(super) fn set(
                 format!("`shifting_density` is taylor or volume, not `{word}`"),
                 "set shifting_density volume (or taylor, the default)",
             ),
+            ("pair_loops", "list") => {
+                n.pair_loops = PairLoops::List;
+                Ok(())
+            }
+            ("pair_loops", "cells") => {
+                n.pair_loops = PairLoops::Cells;
+                Ok(())
+            }
+            ("pair_loops", _) => cx.err(
+                vsp,
+                format!("`pair_loops` is list or cells, not `{word}`"),
+                "set pair_loops cells (or list, the default)",
+            ),
             ("scheme", "classic") => {
                 n.pressure_scheme = PressureScheme::Classic;
                 Ok(())
@@ -110,7 +124,7 @@ pub(super) fn set(
             _ => cx.err(
                 vsp,
                 format!("`{}` takes a number", key.0),
-                "only wall_model (repulsive, dummy), viscosity (auto, explicit, implicit), shifting (auto, on, off), shifting_density (taylor, volume), scheme (classic, riemann) and wall_height (reach, top, or a height) take a word",
+                "only wall_model (repulsive, dummy), viscosity (auto, explicit, implicit), shifting (auto, on, off), shifting_density (taylor, volume), pair_loops (list, cells), scheme (classic, riemann) and wall_height (reach, top, or a height) take a word",
             ),
         };
     }
@@ -119,6 +133,7 @@ pub(super) fn set(
         "viscosity",
         "shifting",
         "shifting_density",
+        "pair_loops",
         "scheme",
     ]
     .contains(&key.0.as_str())
@@ -131,6 +146,7 @@ pub(super) fn set(
                 "viscosity" => "set viscosity implicit",
                 "scheme" => "set scheme riemann",
                 "shifting_density" => "set shifting_density volume",
+                "pair_loops" => "set pair_loops cells",
                 _ => "set shifting on (the coefficient is `set shifting_coef 2`)",
             },
         );
@@ -250,7 +266,7 @@ pub(super) fn set(
             n.wall_repulsion = Some(q.value);
         }
         other => {
-            return cx.err(key.1, format!("unknown setting `{other}`"), "settings: cfl, force_coef, viscous_coef, sound_speed_factor, delta, artificial_viscosity, max_speed, max_excluded, shifting, shifting_coef, shifting_density, own_pressure_cap, scheme, wall_repulsion, wall_model, wall_height, viscosity");
+            return cx.err(key.1, format!("unknown setting `{other}`"), "settings: cfl, force_coef, viscous_coef, sound_speed_factor, delta, artificial_viscosity, max_speed, max_excluded, shifting, shifting_coef, shifting_density, pair_loops, own_pressure_cap, scheme, wall_repulsion, wall_model, wall_height, viscosity");
         }
     }
     Ok(())

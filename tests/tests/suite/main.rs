@@ -41,3 +41,4 @@ mod threads;
 mod towed_drag;
 mod verlet_lists;
 mod vtk_readback;
+mod walk_by_cell;

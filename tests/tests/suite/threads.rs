@@ -43,3 +43,11 @@ fn one_and_two_threads_are_bitwise_identical_3d() {
     identical::<f64, 3>(&scene);
     identical::<f32, 3>(&scene);
 }
+
+#[test]
+fn one_and_two_threads_are_bitwise_identical_with_the_walk_by_cell() {
+    let mut scene = benchmark_dam_break(0.02);
+    scene.numerics.pair_loops = slidewave_core::scene::PairLoops::Cells;
+    identical::<f64, 2>(&scene);
+    identical::<f32, 2>(&scene);
+}

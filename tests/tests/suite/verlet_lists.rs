@@ -10,7 +10,7 @@ use slidewave_core::{Real, Simulation, build};
 
 /// A dam break in the corner of a tank 0.6 m long, in `dim` dimensions, with walls on
 /// every side but the top; with `periodic` the long axis has no walls and wraps.
-fn tank(dim: usize, periodic: bool) -> Scene {
+pub(crate) fn tank(dim: usize, periodic: bool) -> Scene {
     let mut hi = vec![0.3; dim];
     hi[0] = 0.6;
     hi[dim - 1] = 0.4;
