@@ -92,31 +92,29 @@
 //! grid and the reorder keep 5% of the step, f32's step would take about 0.44 of today's
 //! (2.3 times the particle-steps/s) and f64's 0.6 to 0.8 with the walk, or today's with
 //! the list kept, so f32 would run at 1.5 to 2.6 times f64 in 2D on AVX-512, against 1.13
-//! in the same run (2.66e6 / 2.35e6 particle-steps/s counting the walls). That is at the
-//! probes' speed, which the solver's own loops do not reach yet (below). A walk also needs
-//! the fluid sorted in the walk grid's order, a runtime check of the CPU's features
-//! (`is_x86_feature_detected!`) with the list kept where the walk does not pay, and every
-//! test's figures measured again, since the sums add the same terms in another order.
+//! in the same run (2.66e6 / 2.35e6 particle-steps/s counting the walls). The solver's
+//! momentum pass now walks at the probes' speed (below); the continuity pass does not walk
+//! yet, and while it reads the list the refresh stays. To make the walk the default, every
+//! test's figures must be measured again, since the sums add the same terms in another
+//! order.
 //!
-//! Built into the solver's momentum pass, it did not pay yet (built, measured, not kept).
-//! The build: `set pair_loops cells`; the fluid reordered in the skin grid's order at each
-//! gather; the rows walked from each particle's position at the gather; per-axis copies of
-//! the positions and velocities each step; `fluid_pair`, the list loop's body, shared by
-//! both; AVX-512 found at run time. The 2D dam break of 4 m x 3 m at 0.02 m, to 0.3 s, one
-//! thread, against the list in the same sitting:
-//! - from the skin's grid (cells of half the support plus the skin: 81 candidates a
+//! Built into the solver's momentum pass (`walk`, `set pair_loops cells`), it first did not
+//! pay. The 2D dam break of 4 m x 3 m at 0.02 m, to 0.3 s, one thread, against the list in
+//! the same sitting:
+//! - with each particle's rows found by the grid's walk at every step, from its position at
+//!   the gather, in the skin's grid (cells of half the support plus the skin: 81 candidates a
 //!   particle): the whole step 0.92-0.99x in f64 and 0.89-1.12x in f32 (two runs each); the
 //!   momentum pass, from `perf`, 0.9x in f32;
 //! - from the support's grid, reordered every step (55 candidates, as in the probes): the
-//!   momentum pass 1.0x in f64 and 1.17x in f32 (`perf`).
+//!   momentum pass 1.0x in f64 and 1.17x in f32 (`perf`);
+//! - with the rows stored at the gather (the grid's walk, with its setup, left out of the
+//!   step): the momentum pass 1.4x in f32 and 1.06x in f64;
+//! - with the stored rows cut to their first and last particle within reach (as kept): 1.9x
+//!   in f32 and 1.5x in f64, the probes' speed; the whole step 1.06x and 1.09x.
 //!
-//! One fault was found and mended on the way: the kernel, read through a reference, compiled
-//! to a masked gather of its constant; a copy of the kernel mended it (the f64 step went from
-//! 0.86x to the figures above). What is left is the code's shape: the hot loop reloads its
-//! pointers from the stack (a window of ten fields, the constants, the particle's own
-//! fields), where the probes kept them in registers. Explicit vectors (`pulp`), fewer live
-//! fields per loop, or the rows of several particles of one cell walked together are the
-//! next things to try.
+//! On the way, the kernel read through a reference compiled to a masked gather of its
+//! constant; a copy of the kernel mended it (the f64 step went from 0.86x to the first
+//! figures above).
 
 use crate::grid::CellGrid;
 use crate::kernel::Kernel;
