@@ -233,9 +233,9 @@ pub struct WalkView<'a, T: Real, const D: usize> {
 
 /// [`run`] with the fluid-fluid sums taken by the walk by cell (`walk`) rather than from the
 /// pair list: the same terms (`fluid_pair`), with F_ab from `kernel`, added in the walk's
-/// order. The caller has checked `walk::vector_units()`, that the fluid is numbered in the
-/// order of `walk.grid`, that it holds at least 16 particles, and that the own-pressure cap
-/// is off.
+/// order. The caller has checked `walk::vector_units()`, that the rows of `walk` belong to
+/// the fluid as it is numbered (`walk::WalkState::gather`), that it holds at least 16
+/// particles, and that the own-pressure cap is off.
 pub fn run_walk<
     T: Real,
     K: Kernel<T>,
