@@ -37,8 +37,13 @@
 //! thread, the momentum pass against the list's in the same sitting, from `perf`: 1.9x in f32
 //! and 1.5x in f64; the whole step 1.06x and 1.09x, since the continuity pass and the lists'
 //! refresh (two thirds of the step) are as they were. At 0.01 m (23,018 particles) to
-//! 0.15 s, whole runs of `slidewave run` interleaved in three rounds, one thread: f32
-//! 1.09x, 1.26x and 1.25x, f64 1.14x, 1.06x and 1.26x. The row build at a gather is serial.
+//! 0.15 s, whole runs of `slidewave run` interleaved, one thread: on a loaded machine (three
+//! rounds) f32 1.09x, 1.26x and 1.25x, f64 1.14x, 1.06x and 1.26x; on a steady one (two
+//! rounds) f32 1.08x and 1.08x, f64 1.08x and 1.07x. Two threads, two rounds: f32 0.93x and
+//! 1.11x, f64 1.02x (and once 1.46x, beside a slow list run). The 3D dam break at 0.025 m
+//! (8,192 fluid and 26,808 wall particles) to 0.1 s, one thread, two rounds: f32 0.84x and
+//! 1.16x, f64 1.03x and 0.97x, no gain that the noise lets through: there the walls' terms
+//! and passes weigh more. The row build at a gather is serial.
 
 use crate::grid::CellGrid;
 use crate::real::{Real, Vector};
