@@ -165,11 +165,6 @@ impl<T: Real, const D: usize> WalkState<T, D> {
         }
     }
 
-    /// The walk's state no longer belongs to the particles.
-    pub fn forget(&mut self) {
-        self.ready = false;
-    }
-
     /// Bytes held.
     pub fn bytes(&self) -> usize {
         self.axes.bytes()
@@ -180,7 +175,7 @@ impl<T: Real, const D: usize> WalkState<T, D> {
 }
 
 /// Whether `order` (a grid's particles in cell order) is the identity.
-pub fn is_identity(order: &[u32]) -> bool {
+fn is_identity(order: &[u32]) -> bool {
     order.iter().enumerate().all(|(i, &o)| o as usize == i)
 }
 
